@@ -1,0 +1,30 @@
+# The core library: no Python dependency.
+add_library(raildyn_core STATIC
+  src/model/model.cpp
+  src/model/model_builder.cpp
+  src/model/evaluate.cpp
+  src/model/jacobian.cpp
+  src/body/body.cpp
+  src/force/force_element.cpp
+  src/force/spring_damper.cpp
+  src/force/series_spring_damper.cpp
+  src/force/harmonic_force.cpp
+  src/integrate/integrator.cpp
+  src/integrate/zhai.cpp
+  src/integrate/generalized_alpha.cpp
+  src/integrate/sundials_support.cpp
+  src/integrate/arkode_erk.cpp
+  src/integrate/cvode_bdf.cpp
+  src/integrate/equilibrium.cpp
+  src/integrate/linearize.cpp
+  src/io/sensor.cpp
+  src/io/simulation.cpp
+)
+add_library(raildyn::core ALIAS raildyn_core)
+target_include_directories(raildyn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(raildyn_core PUBLIC
+  Eigen3::Eigen
+  SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::kinsol SUNDIALS::nvecserial
+  SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse)
+target_compile_options(raildyn_core PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wno-unused-parameter>)

@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// The one interface of all force elements (suspension, mounts, loads; later contact and track).
+///
+/// An element acts on markers (points on bodies, modal interface nodes, ground). It reads the
+/// kinematics of its own markers and of its own internal states, and writes one wrench per marker
+/// (the force and moment it applies *to* that marker), its named outputs (for sensors), and the
+/// time derivatives of its internal states. The framework maps wrenches to generalised forces,
+/// f_B += J_P^T w_P, so an element never sees a body type nor a state index.
+///
+/// Energy: CalcPotentialEnergy() is the energy stored in the conservative part; CalcPower() is
+/// the power of the non-conservative part delivered to the system (negative when dissipating,
+/// positive for an external load doing work), so that T + V - \int P dt is conserved.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "raildyn/model/handles.hpp"
+#include "raildyn/model/types.hpp"
+
+namespace raildyn {
+
+/// What an element reads: the time, its markers' kinematics and its internal states.
+struct ElementInput {
+  double time = 0.0;
+  const MarkerKinematics* markers = nullptr;  // one per marker of the element, in element order
+  const double* internal_states = nullptr;    // num_internal_states()
+};
+
+/// Where an element writes.
+struct ElementOutput {
+  Vector6* wrenches = nullptr;                  // one per marker of the element
+  double* outputs = nullptr;                    // num_outputs()
+  double* internal_state_derivatives = nullptr; // num_internal_states()
+};
+
+class ForceElement {
+ public:
+  virtual ~ForceElement() = default;
+  ForceElement(const ForceElement&) = delete;
+  ForceElement& operator=(const ForceElement&) = delete;
+
+  const std::string& name() const { return name_; }
+  /// The kind in an engineer's words, e.g. "spring-damper"; used in messages.
+  virtual std::string kind() const = 0;
+  const std::vector<MarkerIndex>& markers() const { return markers_; }
+  int num_internal_states() const { return static_cast<int>(internal_state_names_.size()); }
+  const std::vector<std::string>& internal_state_names() const { return internal_state_names_; }
+  int num_outputs() const { return static_cast<int>(output_names_.size()); }
+  const std::vector<std::string>& output_names() const { return output_names_; }
+  const std::vector<std::string>& output_units() const { return output_units_; }
+
+  /// Computes wrenches (zeroed first), outputs and internal state derivatives.
+  void CalcForces(const ElementInput& in, const ElementOutput& out) const;
+  double CalcPotentialEnergy(const ElementInput& in) const { return DoCalcPotentialEnergy(in); }
+  double CalcPower(const ElementInput& in) const { return DoCalcPower(in); }
+  /// Internal states at which the element is in equilibrium for the given kinematics (used to
+  /// initialise states consistently). The default is zero.
+  virtual void CalcEquilibriumInternalStates(const ElementInput& in, double* states) const;
+
+ protected:
+  ForceElement(std::string name, std::vector<MarkerIndex> markers,
+               std::vector<std::string> output_names, std::vector<std::string> output_units,
+               std::vector<std::string> internal_state_names = {});
+  virtual void DoCalcForces(const ElementInput& in, const ElementOutput& out) const = 0;
+  virtual double DoCalcPotentialEnergy(const ElementInput& in) const { return 0.0; }
+  virtual double DoCalcPower(const ElementInput& in) const = 0;
+  /// Throws ModelError naming this element, `field`, `value` and `expected`.
+  [[noreturn]] void ThrowInvalid(const std::string& field, double value,
+                                 const std::string& expected) const;
+  void RequireNonNegative(const std::string& field, const Vector3& values) const;
+
+ private:
+  std::string name_;
+  std::vector<MarkerIndex> markers_;
+  std::vector<std::string> output_names_;
+  std::vector<std::string> output_units_;
+  std::vector<std::string> internal_state_names_;
+};
+
+}  // namespace raildyn

@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// One interface for all time integrators, chosen per run by name:
+///   "zhai"               Zhai's explicit two-step method (Zhai 1996), fixed step
+///   "newmark"            Newmark-beta (implicit, Newton with the sparse Jacobian), fixed step
+///   "generalized_alpha"  Chung-Hulbert generalised-alpha (implicit), fixed step
+///   "arkode"             SUNDIALS ARKODE explicit Runge-Kutta (ERKStep), adaptive or fixed step
+///   "cvode"              SUNDIALS CVODE BDF, adaptive, dense or sparse (KLU) linear solver
+/// The second-order system integrated is  q' = v,  M v' = f(t, q, v, s),  s' = g(t, q, v, s).
+#include <map>
+#include <memory>
+#include <string>
+
+#include "raildyn/model/model.hpp"
+
+namespace raildyn {
+
+struct IntegratorOptions {
+  std::string method = "zhai";
+  double step = 1e-4;  ///< fixed step [s]; initial step for adaptive methods (0: solver's choice)
+  // Zhai
+  double psi = 0.5;
+  double phi = 0.5;
+  // Newmark-beta
+  double beta = 0.25;
+  double gamma = 0.5;
+  // generalised-alpha: spectral radius at infinite frequency, 0..1
+  double rho_infinity = 0.8;
+  // Newton (implicit fixed-step methods)
+  int max_newton_iterations = 8;
+  double newton_rtol = 1e-8;
+  double newton_atol = 1e-12;
+  // SUNDIALS
+  double rtol = 1e-6;
+  double atol = 1e-9;
+  double max_step = 0.0;      ///< 0: unlimited
+  long max_num_steps = 500000;  ///< per output interval
+  std::string linear_solver = "dense";  ///< CVODE: "dense" or "sparse" (KLU)
+  int order = 0;              ///< ARKODE ERK order (0: default 4); CVODE maximum BDF order (0: 5)
+  bool fixed_step = false;    ///< ARKODE: fixed steps of `step`
+};
+
+/// Solver statistics, stored with the results ("steps", "rhs_evaluations", ...).
+using IntegratorStatistics = std::map<std::string, double>;
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  virtual std::string name() const = 0;
+  virtual bool is_fixed_step() const = 0;
+  /// The fixed step, or the initial step of an adaptive method [s].
+  double step() const { return options_.step; }
+  const IntegratorOptions& options() const { return options_; }
+  const Model& model() const { return *model_; }
+
+  /// Starts from `initial` (its time included).
+  virtual void Initialize(const State& initial) = 0;
+  /// Integrates to t_out and writes the state there into `state`. Throws DivergenceError when
+  /// the state becomes non-finite, SolverError when the solver fails.
+  virtual void AdvanceTo(double t_out, State& state) = 0;
+  virtual IntegratorStatistics Statistics() const = 0;
+
+ protected:
+  Integrator(std::shared_ptr<const Model> model, IntegratorOptions options);
+  std::shared_ptr<const Model> model_;
+  IntegratorOptions options_;
+};
+
+/// Throws ModelError naming the field for an unknown method or an invalid option.
+std::unique_ptr<Integrator> MakeIntegrator(std::shared_ptr<const Model> model,
+                                           const IntegratorOptions& options);
+
+/// Sets the internal states of force elements to their equilibrium for the state's q and v.
+void InitializeInternalStates(const Model& model, State& state);
+
+}  // namespace raildyn

@@ -1,0 +1,36 @@
+#pragma once
+/// @file
+/// Sparse Jacobians of the generalised forces and internal-state derivatives,
+///   K = -df/dq, C = -df/dv, Fs = df/ds, Gq = dg/dq, Gv = dg/dv, Gs = dg/ds   (g = ds/dt),
+/// assembled element by element: each element is differentiated with respect to its own markers'
+/// kinematics and internal states only (central differences, exact sparsity), and mapped through
+/// the constant marker Jacobians, K += J_i^T (dw_i/du_j) J_j. Body-internal (modal) terms are
+/// added on the diagonal. Cost is proportional to the number of elements, not to n^2.
+#include <Eigen/SparseCore>
+
+#include "raildyn/model/model.hpp"
+
+namespace raildyn {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+struct SystemJacobian {
+  SparseMatrix K;   // n x n
+  SparseMatrix C;   // n x n
+  SparseMatrix Fs;  // n x ns
+  SparseMatrix Gq;  // ns x n
+  SparseMatrix Gv;  // ns x n
+  SparseMatrix Gs;  // ns x ns
+};
+
+/// Jacobians at `state`. `ws` is scratch (its stage results are overwritten).
+SystemJacobian CalcSystemJacobian(const Model& model, const State& state, Workspace& ws);
+
+/// First-order Jacobian of y' = F(y), y = (q, v, s):
+///   [[0, I, 0], [-M^-1 K, -M^-1 C, M^-1 Fs], [Gq, Gv, Gs]]   (sparse).
+SparseMatrix FirstOrderJacobian(const Model& model, const SystemJacobian& jac);
+
+/// Block-diagonal inverse mass matrix as a sparse matrix.
+SparseMatrix InverseMassMatrix(const Model& model);
+
+}  // namespace raildyn

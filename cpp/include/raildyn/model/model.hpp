@@ -1,0 +1,132 @@
+#pragma once
+/// @file
+/// The immutable model: bodies, markers and force elements, with the state offsets computed by
+/// ModelBuilder::Finalize(). Algorithms (evaluation, integrators, linearisation) are free
+/// functions or small classes that take a const Model, a State and a Workspace.
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "raildyn/body/body.hpp"
+#include "raildyn/force/force_element.hpp"
+#include "raildyn/model/handles.hpp"
+#include "raildyn/model/state.hpp"
+#include "raildyn/model/workspace.hpp"
+
+namespace raildyn {
+
+/// A point the force elements act on: fixed to a body (at an offset from its centre of gravity,
+/// or at a modal interface node) or to the ground (the track-following reference frame).
+struct Marker {
+  std::string name;
+  BodyIndex body;        // invalid for a ground marker
+  int node = -1;         // interface node of a modal body, or -1
+  Vector3 offset = Vector3::Zero();  // from the centre of gravity (body markers) [m]
+  Vector3 position = Vector3::Zero(); // reference position in the track frame [m]
+  // Set by Finalize():
+  int dof_offset = 0;      // first coordinate of the body
+  int num_dofs = 0;        // coordinates of the body (0 for ground)
+  int jacobian_offset = 0; // into Model's Jacobian pool: 6 x num_dofs, column-major
+};
+
+/// A contiguous block of the block-diagonal mass matrix (one body).
+struct MassBlock {
+  int offset = 0;
+  int size = 0;
+  int inverse_offset = 0;  // into Model's inverse-mass pool: size x size, column-major
+};
+
+/// The elastic coordinates of one modal body: eta'' = -omega^2 eta - 2 zeta omega eta' + ...
+struct ModalCoordinates {
+  BodyIndex body;
+  int offset = 0;     // first modal coordinate in q
+  VectorX stiffness;  // omega_k^2 [1/s^2]
+  VectorX damping;    // 2 zeta_k omega_k [1/s]
+};
+
+class Model {
+ public:
+  /// Per modal body, its elastic coordinates' offset, stiffness and damping.
+  const std::vector<ModalCoordinates>& modal_coordinates() const { return modal_coordinates_; }
+  int num_coordinates() const { return num_coordinates_; }
+  int num_internal_states() const { return num_internal_states_; }
+  double gravity() const { return gravity_; }
+
+  const std::vector<Body>& bodies() const { return bodies_; }
+  const std::vector<Marker>& markers() const { return markers_; }
+  const std::vector<std::shared_ptr<const ForceElement>>& force_elements() const {
+    return elements_;
+  }
+  const Body& body(BodyIndex index) const { return bodies_.at(index.value()); }
+  const Marker& marker(MarkerIndex index) const { return markers_.at(index.value()); }
+  const ForceElement& force_element(ForceElementIndex index) const {
+    return *elements_.at(index.value());
+  }
+
+  BodyIndex FindBody(const std::string& name) const;
+  MarkerIndex FindMarker(const std::string& name) const;
+  ForceElementIndex FindForceElement(const std::string& name) const;
+
+  /// Offset of a body's first coordinate in q and v.
+  int body_offset(BodyIndex index) const { return body_offsets_.at(index.value()); }
+  /// Offset of an element's first internal state in s, its first output and first wrench slot.
+  int element_state_offset(ForceElementIndex i) const { return element_state_offsets_.at(i.value()); }
+  int element_output_offset(ForceElementIndex i) const { return element_output_offsets_.at(i.value()); }
+  int element_wrench_offset(ForceElementIndex i) const { return element_wrench_offsets_.at(i.value()); }
+  int num_wrench_slots() const { return num_wrench_slots_; }
+  int num_element_outputs() const { return num_element_outputs_; }
+
+  /// "carbody.z", "carbody.mode[0]", ... one per coordinate; "yaw_damper.s" per internal state.
+  const std::vector<std::string>& coordinate_names() const { return coordinate_names_; }
+  const std::vector<std::string>& internal_state_names() const { return internal_state_names_; }
+  /// Index of a coordinate by its full name ("body.dof"); throws ModelError listing the choices.
+  int FindCoordinate(const std::string& name) const;
+  int FindInternalState(const std::string& name) const;
+  /// The component (body or element) that owns coordinate i / internal state i.
+  const std::string& coordinate_owner(int i) const { return coordinate_owner_.at(i); }
+  const std::string& internal_state_owner(int i) const { return internal_state_owner_.at(i); }
+
+  /// 6 x num_dofs Jacobian of a marker (motion of the marker per body coordinate).
+  Eigen::Map<const MatrixX> MarkerJacobian(MarkerIndex index) const;
+  const std::vector<MassBlock>& mass_blocks() const { return mass_blocks_; }
+  Eigen::Map<const MatrixX> InverseMassBlock(int block) const;
+  /// The full mass matrix (dense; for linearisation and tests).
+  MatrixX MassMatrix() const;
+  /// Generalised gravity force (constant in the small-displacement formulation).
+  const VectorX& gravity_force() const { return gravity_force_; }
+
+  State MakeState() const;
+  Workspace MakeWorkspace() const;
+
+  /// Throws DivergenceError naming the first component with a non-finite coordinate, velocity or
+  /// internal state, with its values.
+  void CheckFinite(const State& state) const;
+
+ private:
+  friend class ModelBuilder;
+  Model() = default;
+
+  double gravity_ = 9.81;
+  std::vector<Body> bodies_;
+  std::vector<Marker> markers_;
+  std::vector<std::shared_ptr<const ForceElement>> elements_;
+  std::unordered_map<std::string, int> body_by_name_, marker_by_name_, element_by_name_;
+  std::unordered_map<std::string, int> coordinate_by_name_, internal_state_by_name_;
+
+  int num_coordinates_ = 0;
+  int num_internal_states_ = 0;
+  int num_wrench_slots_ = 0;
+  int num_element_outputs_ = 0;
+  std::vector<int> body_offsets_;
+  std::vector<int> element_state_offsets_, element_output_offsets_, element_wrench_offsets_;
+  std::vector<std::string> coordinate_names_, internal_state_names_;
+  std::vector<std::string> coordinate_owner_, internal_state_owner_;
+  std::vector<double> jacobian_pool_;
+  std::vector<MassBlock> mass_blocks_;
+  std::vector<double> inverse_mass_pool_;
+  VectorX gravity_force_;
+  std::vector<ModalCoordinates> modal_coordinates_;
+};
+
+}  // namespace raildyn

@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// Builds a Model from named bodies, markers and force elements; Finalize() validates, computes
+/// the per-component state offsets and freezes the result.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "raildyn/model/model.hpp"
+
+namespace raildyn {
+
+class ModelBuilder {
+ public:
+  /// gravity: acceleration along +z (downward) [m/s^2]; 0 switches gravity off.
+  explicit ModelBuilder(double gravity = 9.81);
+
+  BodyIndex AddBody(Body body);
+  /// A marker rigidly attached to a body, `offset` from its centre of gravity [m].
+  MarkerIndex AddMarker(const std::string& name, BodyIndex body, const Vector3& offset);
+  /// A marker at an interface node of a modal body.
+  MarkerIndex AddNodeMarker(const std::string& name, BodyIndex body, const std::string& node);
+  /// A marker fixed to the track-following ground frame at `position` [m].
+  MarkerIndex AddGroundMarker(const std::string& name, const Vector3& position);
+  ForceElementIndex AddForceElement(std::shared_ptr<const ForceElement> element);
+
+  const Body& body(BodyIndex index) const { return bodies_.at(index.value()); }
+  int num_bodies() const { return static_cast<int>(bodies_.size()); }
+  int num_markers() const { return static_cast<int>(markers_.size()); }
+
+  /// Validates and returns the immutable model. The builder can be finalized once.
+  std::shared_ptr<const Model> Finalize();
+
+ private:
+  void RequireOpen() const;
+  void RequireUniqueName(const std::string& kind, const std::string& name) const;
+  double gravity_;
+  bool finalized_ = false;
+  std::vector<Body> bodies_;
+  std::vector<Marker> markers_;
+  std::vector<std::shared_ptr<const ForceElement>> elements_;
+};
+
+}  // namespace raildyn

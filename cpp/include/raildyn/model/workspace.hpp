@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// Scratch of one evaluation of the model. Each stage of the pipeline writes its own arrays
+/// (as MuJoCo's mjData), so sensors and tests can read every stage's result. Sized once by
+/// Model::MakeWorkspace(); the step loop never allocates.
+#include <vector>
+
+#include "raildyn/model/types.hpp"
+
+namespace raildyn {
+
+struct Workspace {
+  // stage 1, kinematics
+  std::vector<MarkerKinematics> marker_kinematics;  // per marker
+  // stage 2, force elements
+  std::vector<Vector6> element_wrenches;  // per (element, marker) attachment, element order
+  VectorX element_outputs;                // all elements' outputs, element order
+  VectorX internal_state_derivatives;     // ds/dt, Model::num_internal_states()
+  // stage 3, generalised forces (each family its own array, summed in f_total)
+  VectorX f_elements;  // from force elements, J^T w
+  VectorX f_bodies;    // body-internal forces (modal stiffness and damping)
+  VectorX f_total;     // gravity + f_elements + f_bodies
+  // stage 4, accelerations
+  VectorX accelerations;  // M^-1 f_total
+  // scratch for one element's local copy of its markers' kinematics (finite differences)
+  std::vector<MarkerKinematics> local_kinematics;
+  std::vector<Vector6> local_wrenches;
+  VectorX local_outputs;
+  VectorX local_states;
+  VectorX local_state_derivatives;
+};
+
+}  // namespace raildyn

@@ -1,0 +1,166 @@
+#include "raildyn/integrate/equilibrium.hpp"
+
+#include <kinsol/kinsol.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <Eigen/SparseLU>
+#include <cmath>
+#include <cstdlib>
+
+#include "raildyn/integrate/integrator.hpp"
+#include "raildyn/integrate/sundials_support.hpp"
+#include "raildyn/model/errors.hpp"
+
+namespace raildyn {
+namespace {
+
+// Names the unknowns on which the static Jacobian has no entry at all.
+void RequireStaticStiffness(const Model& model, const SparseMatrix& jac) {
+  const int n = model.num_coordinates();
+  std::vector<bool> touched(static_cast<size_t>(jac.cols()), false);
+  for (int c = 0; c < jac.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(jac, c); it; ++it)
+      if (it.value() != 0.0) touched[static_cast<size_t>(c)] = true;
+  std::string free;
+  int count = 0;
+  for (int c = 0; c < jac.cols(); ++c) {
+    if (touched[static_cast<size_t>(c)]) continue;
+    if (count++ < 8)
+      free += (free.empty() ? "" : ", ") +
+              (c < n ? model.coordinate_names()[static_cast<size_t>(c)]
+                     : model.internal_state_names()[static_cast<size_t>(c - n)]);
+  }
+  if (count > 0)
+    throw SolverError("static equilibrium is undefined: " + std::to_string(count) +
+                      " coordinate(s) have no stiffness (" + free +
+                      (count > 8 ? ", ..." : "") +
+                      "); remove the dof from the body or connect it with a spring");
+}
+
+double ForceScale(const Model& model, const VectorX& r0) {
+  double scale = 1.0;
+  if (model.gravity_force().size() > 0) scale = std::max(scale, model.gravity_force().cwiseAbs().maxCoeff());
+  if (r0.size() > 0) scale = std::max(scale, r0.cwiseAbs().maxCoeff());
+  return scale;
+}
+
+std::string KinFlag(int flag) {
+  char* name = KINGetReturnFlagName(flag);
+  std::string s = name ? name : "unknown flag";
+  std::free(name);
+  return s;
+}
+
+int KinResidual(N_Vector z, N_Vector r, void* data) {
+  return static_cast<FirstOrderSystem*>(data)->StaticResidual(z, r);
+}
+
+int KinJacobian(N_Vector z, N_Vector, SUNMatrix jac, void* data, N_Vector, N_Vector) {
+  return static_cast<FirstOrderSystem*>(data)->StaticJacobian(z, jac);
+}
+
+}  // namespace
+
+EquilibriumResult SolveEquilibrium(std::shared_ptr<const Model> model_ptr, const State& initial,
+                                   const EquilibriumOptions& options) {
+  const Model& model = *model_ptr;
+  const int n = model.num_coordinates(), ns = model.num_internal_states();
+  if (options.method != "newton" && options.method != "kinsol")
+    throw ModelError("equilibrium: field 'method' = '" + options.method +
+                     "' is invalid: expected newton or kinsol");
+  if (!(options.tolerance > 0.0))
+    throw ModelError(InvalidField("equilibrium", "options", "tolerance", FormatNumber(options.tolerance), "a value > 0"));
+  FirstOrderSystem system(model_ptr);
+  sundials::Context context;
+  NVectorPtr z(N_VNew_Serial(n + ns, context)), r(N_VNew_Serial(n + ns, context));
+  State start = initial;
+  start.v.setZero();
+  Eigen::Map<VectorX>(N_VGetArrayPointer(z.get()), n) = start.q;
+  Eigen::Map<VectorX>(N_VGetArrayPointer(z.get()) + n, ns) = start.s;
+  system.scratch_state().time = start.time;
+
+  auto residual = [&]() {
+    if (system.StaticResidual(z.get(), r.get()) != 0) system.RethrowPending();
+    return Eigen::Map<VectorX>(N_VGetArrayPointer(r.get()), n + ns);
+  };
+  auto unknowns = [&]() { return Eigen::Map<VectorX>(N_VGetArrayPointer(z.get()), n + ns); };
+  const double scale = ForceScale(model, residual());
+  RequireStaticStiffness(model, system.CalcStaticJacobian(start));
+
+  EquilibriumResult result;
+  if (options.method == "newton") {
+    Eigen::SparseLU<SparseMatrix> lu;
+    double norm = residual().cwiseAbs().maxCoeff();
+    int iter = 0;
+    while (norm > options.tolerance * scale) {
+      if (++iter > options.max_iterations)
+        throw SolverError("equilibrium (newton): not converged in " + std::to_string(options.max_iterations) +
+                          " iterations, residual " + FormatNumber(norm) + " (scale " + FormatNumber(scale) + ")");
+      State at = system.scratch_state();
+      const SparseMatrix jac = system.CalcStaticJacobian(at);
+      lu.compute(jac);
+      if (lu.info() != Eigen::Success)
+        throw SolverError("equilibrium (newton): singular static Jacobian (" + lu.lastErrorMessage() + ")");
+      const VectorX r0 = residual();
+      const VectorX step = lu.solve(-r0);
+      const VectorX z0 = unknowns();
+      double lambda = 1.0, trial = norm;
+      for (int ls = 0; ls < 30; ++ls) {
+        unknowns() = z0 + lambda * step;
+        trial = residual().cwiseAbs().maxCoeff();
+        if (std::isfinite(trial) && trial < norm) break;
+        lambda *= 0.5;
+      }
+      norm = trial;
+    }
+    result.iterations = iter;
+    result.residual = norm;
+    result.statistics = {{"iterations", static_cast<double>(iter)},
+                         {"jacobian_evaluations", static_cast<double>(system.jacobian_evaluations())},
+                         {"residual_evaluations", static_cast<double>(system.rhs_evaluations())}};
+  } else {
+    SundialsErrorLog log;
+    void* kin = KINCreate(context);
+    if (!kin) throw SolverError("equilibrium (kinsol): KINCreate failed");
+    struct Free {
+      void* mem;
+      ~Free() { KINFree(&mem); }
+    } guard{kin};
+    SUNMatrixPtr jac(SUNSparseMatrix(n + ns, n + ns, std::max(1, system.StaticJacobianNonZeros()), CSC_MAT, context));
+    SUNLinearSolverPtr ls(SUNLinSol_KLU(z.get(), jac.get(), context));
+    auto check = [&](int flag, const char* call) {
+      system.RethrowPending();
+      CheckSundials(flag, "kinsol", call, KinFlag(flag), log, start.time);
+    };
+    check(KINInit(kin, KinResidual, z.get()), "KINInit");
+    check(KINSetUserData(kin, &system), "KINSetUserData");
+    check(KINSetErrHandlerFn(kin, &SundialsErrorLog::Handler, &log), "KINSetErrHandlerFn");
+    check(KINSetLinearSolver(kin, ls.get(), jac.get()), "KINSetLinearSolver");
+    check(KINSetJacFn(kin, KinJacobian), "KINSetJacFn");
+    check(KINSetFuncNormTol(kin, options.tolerance), "KINSetFuncNormTol");
+    check(KINSetNumMaxIters(kin, options.max_iterations), "KINSetNumMaxIters");
+    check(KINSetMaxSetupCalls(kin, 1), "KINSetMaxSetupCalls");  // exact Newton
+    NVectorPtr uscale(N_VNew_Serial(n + ns, context)), fscale(N_VNew_Serial(n + ns, context));
+    N_VConst(1.0, uscale.get());
+    N_VConst(1.0 / scale, fscale.get());
+    check(KINSol(kin, z.get(), KIN_LINESEARCH, uscale.get(), fscale.get()), "KINSol");
+    long iters = 0, nfe = 0, nje = 0;
+    KINGetNumNonlinSolvIters(kin, &iters);
+    KINGetNumFuncEvals(kin, &nfe);
+    KINGetNumJacEvals(kin, &nje);
+    result.iterations = static_cast<int>(iters);
+    result.residual = residual().cwiseAbs().maxCoeff();
+    result.statistics = {{"iterations", static_cast<double>(iters)},
+                         {"residual_evaluations", static_cast<double>(nfe)},
+                         {"jacobian_evaluations", static_cast<double>(nje)}};
+  }
+  result.state = start;
+  result.state.q = unknowns().head(n);
+  result.state.s = unknowns().tail(ns);
+  result.state.v.setZero();
+  return result;
+}
+
+}  // namespace raildyn

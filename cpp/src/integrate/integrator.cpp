@@ -1,0 +1,69 @@
+#include "raildyn/integrate/integrator.hpp"
+
+#include <cmath>
+
+#include "raildyn/integrate/arkode_erk.hpp"
+#include "raildyn/integrate/cvode_bdf.hpp"
+#include "raildyn/integrate/generalized_alpha.hpp"
+#include "raildyn/integrate/zhai.hpp"
+#include "raildyn/model/errors.hpp"
+#include "raildyn/model/evaluate.hpp"
+
+namespace raildyn {
+namespace {
+
+void Require(bool ok, const std::string& field, double value, const std::string& expected) {
+  if (!ok) throw ModelError(InvalidField("integrator", "options", field, FormatNumber(value), expected));
+}
+
+}  // namespace
+
+Integrator::Integrator(std::shared_ptr<const Model> model, IntegratorOptions options)
+    : model_(std::move(model)), options_(std::move(options)) {
+  if (!model_) throw ModelError("integrator: no model");
+  const IntegratorOptions& o = options_;
+  Require(std::isfinite(o.step) && o.step >= 0.0, "step", o.step, "a step >= 0 s");
+  Require(std::isfinite(o.rtol) && o.rtol > 0.0, "rtol", o.rtol, "a relative tolerance > 0");
+  Require(std::isfinite(o.atol) && o.atol > 0.0, "atol", o.atol, "an absolute tolerance > 0");
+  Require(std::isfinite(o.max_step) && o.max_step >= 0.0, "max_step", o.max_step, "a step >= 0 s (0: unlimited)");
+  Require(o.max_num_steps > 0, "max_num_steps", static_cast<double>(o.max_num_steps), "a count > 0");
+  Require(o.max_newton_iterations > 0, "max_newton_iterations", o.max_newton_iterations, "a count > 0");
+  Require(o.newton_rtol > 0.0 && o.newton_atol > 0.0, "newton_rtol", o.newton_rtol, "tolerances > 0");
+}
+
+std::unique_ptr<Integrator> MakeIntegrator(std::shared_ptr<const Model> model,
+                                           const IntegratorOptions& options) {
+  const std::string& m = options.method;
+  auto require_step = [&]() {
+    Require(options.step > 0.0, "step", options.step, "a fixed step > 0 s for method '" + m + "'");
+  };
+  if (m == "zhai") {
+    require_step();
+    return std::make_unique<ZhaiIntegrator>(std::move(model), options);
+  }
+  if (m == "newmark" || m == "generalized_alpha") {
+    require_step();
+    return std::make_unique<GeneralizedAlphaIntegrator>(std::move(model), options, m == "newmark");
+  }
+  if (m == "arkode") {
+    if (options.fixed_step) require_step();
+    return std::make_unique<ArkodeErkIntegrator>(std::move(model), options);
+  }
+  if (m == "cvode") return std::make_unique<CvodeBdfIntegrator>(std::move(model), options);
+  throw ModelError("integrator: field 'method' = '" + m +
+                   "' is invalid: expected one of zhai, newmark, generalized_alpha, arkode, cvode");
+}
+
+void InitializeInternalStates(const Model& model, State& state) {
+  Workspace ws = model.MakeWorkspace();
+  CalcMarkerKinematics(model, state, ws);
+  for (size_t e = 0; e < model.force_elements().size(); ++e) {
+    const ForceElementIndex index(static_cast<int>(e));
+    const ForceElement& el = model.force_element(index);
+    if (el.num_internal_states() == 0) continue;
+    const ElementInput in = GatherElementInput(model, index, state, ws);
+    el.CalcEquilibriumInternalStates(in, state.s.data() + model.element_state_offset(index));
+  }
+}
+
+}  // namespace raildyn

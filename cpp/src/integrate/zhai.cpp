@@ -1,0 +1,71 @@
+#include "raildyn/integrate/zhai.hpp"
+
+#include <cmath>
+
+#include "raildyn/model/errors.hpp"
+#include "raildyn/model/evaluate.hpp"
+
+namespace raildyn {
+
+ZhaiIntegrator::ZhaiIntegrator(std::shared_ptr<const Model> model, const IntegratorOptions& options)
+    : Integrator(std::move(model), options) {
+  if (!(std::isfinite(options_.psi) && options_.psi >= 0.0 && options_.psi <= 1.0))
+    throw ModelError(InvalidField("integrator", "zhai", "psi", FormatNumber(options_.psi), "0 <= psi <= 1"));
+  if (!(std::isfinite(options_.phi) && options_.phi >= 0.0 && options_.phi <= 1.0))
+    throw ModelError(InvalidField("integrator", "zhai", "phi", FormatNumber(options_.phi), "0 <= phi <= 1"));
+  ws_ = model_->MakeWorkspace();
+  a_prev_ = VectorX::Zero(model_->num_coordinates());
+  g_prev_ = VectorX::Zero(model_->num_internal_states());
+}
+
+void ZhaiIntegrator::Initialize(const State& initial) {
+  x_ = initial;
+  t0_ = initial.time;
+  steps_ = 0;
+  have_previous_ = false;
+  model_->CheckFinite(x_);
+}
+
+void ZhaiIntegrator::Step() {
+  const double h = step();
+  Evaluate(*model_, x_, ws_);
+  ++evaluations_;
+  const VectorX& a = ws_.accelerations;
+  const VectorX& g = ws_.internal_state_derivatives;
+  if (!have_previous_) {
+    x_.q.noalias() += h * x_.v + (0.5 * h * h) * a;
+    x_.v.noalias() += h * a;
+    x_.s.noalias() += h * g;
+    have_previous_ = true;
+  } else {
+    const double psi = options_.psi, phi = options_.phi;
+    x_.q.noalias() += h * x_.v + ((0.5 + psi) * h * h) * a - (psi * h * h) * a_prev_;
+    x_.v.noalias() += ((1.0 + phi) * h) * a - (phi * h) * a_prev_;
+    x_.s.noalias() += ((1.0 + phi) * h) * g - (phi * h) * g_prev_;
+  }
+  a_prev_ = a;
+  g_prev_ = g;
+  ++steps_;
+  x_.time = t0_ + static_cast<double>(steps_) * h;
+  model_->CheckFinite(x_);
+}
+
+void ZhaiIntegrator::AdvanceTo(double t_out, State& state) {
+  const double h = step();
+  const long target = std::lround((t_out - t0_) / h);
+  if (std::abs(t0_ + static_cast<double>(target) * h - t_out) > 1e-6 * h)
+    throw ModelError(InvalidField("integrator", "zhai", "output time", FormatNumber(t_out),
+                                  "a whole number of steps of " + FormatNumber(h) + " s from the start"));
+  while (steps_ < target) Step();
+  state = x_;
+}
+
+IntegratorStatistics ZhaiIntegrator::Statistics() const {
+  return {{"steps", static_cast<double>(steps_)},
+          {"rhs_evaluations", static_cast<double>(evaluations_)},
+          {"step_size", step()},
+          {"psi", options_.psi},
+          {"phi", options_.phi}};
+}
+
+}  // namespace raildyn

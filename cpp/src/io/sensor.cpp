@@ -1,0 +1,184 @@
+#include "raildyn/io/sensor.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "raildyn/model/errors.hpp"
+#include "raildyn/model/evaluate.hpp"
+
+namespace raildyn {
+namespace {
+
+const std::array<const char*, 6> kMotion = {"x", "y", "z", "roll", "pitch", "yaw"};
+
+[[noreturn]] void Bad(const SensorSpec& spec, const std::string& field, const std::string& value,
+                      const std::string& expected) {
+  throw ModelError(InvalidField("sensor", spec.name, field, "'" + value + "'", expected));
+}
+
+std::string CoordinateUnit(const Model& model, int i, const std::string& base) {
+  // base: "" (displacement), "/s", "/s^2"
+  const std::string& name = model.coordinate_names()[static_cast<size_t>(i)];
+  const std::string dof = name.substr(name.rfind('.') + 1);
+  const int idx = static_cast<int>(std::find(kMotion.begin(), kMotion.end(), dof) - kMotion.begin());
+  if (idx < 3) return "m" + base;
+  if (idx < 6) return "rad" + base;
+  return "m kg^0.5" + base;  // mass-normalised modal coordinate
+}
+
+}  // namespace
+
+Sensor ResolveSensor(const Model& model, const SensorSpec& spec) {
+  if (spec.name.empty()) throw ModelError("sensor: field 'name' is empty: expected a channel name");
+  Sensor s;
+  s.name = spec.name;
+  const std::string& q = spec.quantity;
+  auto lookup = [&](auto&& find) {
+    try {
+      return find();
+    } catch (const ModelError& e) {
+      throw ModelError("sensor '" + spec.name + "': field 'target': " + e.what());
+    }
+  };
+  if (q == "displacement" || q == "velocity" || q == "acceleration") {
+    s.index = lookup([&] { return model.FindMarker(spec.target).value(); });
+    const auto it = std::find(kMotion.begin(), kMotion.end(), spec.component);
+    if (it == kMotion.end()) Bad(spec, "component", spec.component, "one of x, y, z, roll, pitch, yaw");
+    s.component = static_cast<int>(it - kMotion.begin());
+    const bool rot = s.component >= 3;
+    const std::string base = rot ? "rad" : "m";
+    if (q == "displacement") {
+      s.kind = SensorKind::kMarkerDisplacement;
+      s.unit = base;
+    } else if (q == "velocity") {
+      s.kind = SensorKind::kMarkerVelocity;
+      s.unit = base + "/s";
+    } else {
+      s.kind = SensorKind::kMarkerAcceleration;
+      s.unit = base + "/s^2";
+    }
+    s.description = q + " of marker '" + spec.target + "' along " + spec.component;
+  } else if (q == "force") {
+    const ForceElementIndex e = lookup([&] { return model.FindForceElement(spec.target); });
+    const ForceElement& el = model.force_element(e);
+    const auto& names = el.output_names();
+    const auto it = std::find(names.begin(), names.end(), spec.component);
+    if (it == names.end()) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      Bad(spec, "component", spec.component, "an output of " + el.kind() + " '" + el.name() + "': " + known);
+    }
+    const int k = static_cast<int>(it - names.begin());
+    s.kind = SensorKind::kElementOutput;
+    s.index = model.element_output_offset(e) + k;
+    s.unit = el.output_units()[static_cast<size_t>(k)];
+    s.description = spec.component + " of " + el.kind() + " '" + el.name() + "'";
+  } else if (q == "coordinate" || q == "coordinate_rate" || q == "coordinate_acceleration") {
+    s.index = lookup([&] { return model.FindCoordinate(spec.target); });
+    if (q == "coordinate") {
+      s.kind = SensorKind::kCoordinate;
+      s.unit = CoordinateUnit(model, s.index, "");
+    } else if (q == "coordinate_rate") {
+      s.kind = SensorKind::kCoordinateRate;
+      s.unit = CoordinateUnit(model, s.index, "/s");
+    } else {
+      s.kind = SensorKind::kCoordinateAcceleration;
+      s.unit = CoordinateUnit(model, s.index, "/s^2");
+    }
+    s.description = q + " " + spec.target;
+  } else if (q == "internal_state") {
+    s.index = lookup([&] { return model.FindInternalState(spec.target); });
+    s.kind = SensorKind::kInternalState;
+    s.unit = "";
+    s.description = "internal state " + spec.target;
+  } else if (q == "energy") {
+    if (spec.component == "kinetic") {
+      s.kind = SensorKind::kKineticEnergy;
+      s.unit = "J";
+    } else if (spec.component == "potential") {
+      s.kind = SensorKind::kPotentialEnergy;
+      s.unit = "J";
+    } else if (spec.component == "nonconservative_power") {
+      s.kind = SensorKind::kNonConservativePower;
+      s.unit = "W";
+    } else {
+      Bad(spec, "component", spec.component, "kinetic, potential or nonconservative_power");
+    }
+    s.description = spec.component + " of the whole model";
+  } else {
+    Bad(spec, "quantity", q,
+        "one of displacement, velocity, acceleration, force, coordinate, coordinate_rate, "
+        "coordinate_acceleration, internal_state, energy");
+  }
+  return s;
+}
+
+std::vector<Sensor> ResolveSensors(const Model& model, const std::vector<SensorSpec>& specs) {
+  std::vector<Sensor> sensors;
+  for (const SensorSpec& spec : specs) {
+    for (const Sensor& other : sensors)
+      if (other.name == spec.name)
+        throw ModelError("sensor '" + spec.name + "': field 'name' is already used: expected unique channel names");
+    sensors.push_back(ResolveSensor(model, spec));
+  }
+  return sensors;
+}
+
+void SampleSensors(const Model& model, const std::vector<Sensor>& sensors, const State& state,
+                   Workspace& ws, double* row) {
+  Evaluate(model, state, ws);
+  bool energy = false;
+  for (size_t i = 0; i < sensors.size(); ++i) {
+    const Sensor& s = sensors[i];
+    double value = 0.0;
+    switch (s.kind) {
+      case SensorKind::kMarkerDisplacement:
+        value = ws.marker_kinematics[static_cast<size_t>(s.index)].displacement[s.component];
+        break;
+      case SensorKind::kMarkerVelocity:
+        value = ws.marker_kinematics[static_cast<size_t>(s.index)].velocity[s.component];
+        break;
+      case SensorKind::kMarkerAcceleration:
+        value = MarkerAcceleration(model, MarkerIndex(s.index), ws)[s.component];
+        break;
+      case SensorKind::kElementOutput:
+        value = ws.element_outputs[s.index];
+        break;
+      case SensorKind::kCoordinate:
+        value = state.q[s.index];
+        break;
+      case SensorKind::kCoordinateRate:
+        value = state.v[s.index];
+        break;
+      case SensorKind::kCoordinateAcceleration:
+        value = ws.accelerations[s.index];
+        break;
+      case SensorKind::kInternalState:
+        value = state.s[s.index];
+        break;
+      default:
+        energy = true;
+        continue;
+    }
+    row[i] = value;
+  }
+  if (!energy) return;
+  // Energy channels last: they re-run the kinematics stage.
+  for (size_t i = 0; i < sensors.size(); ++i) {
+    switch (sensors[i].kind) {
+      case SensorKind::kKineticEnergy:
+        row[i] = CalcKineticEnergy(model, state);
+        break;
+      case SensorKind::kPotentialEnergy:
+        row[i] = CalcPotentialEnergy(model, state, ws);
+        break;
+      case SensorKind::kNonConservativePower:
+        row[i] = CalcNonConservativePower(model, state, ws);
+        break;
+      default:
+        break;
+    }
+  }
+}
+
+}  // namespace raildyn

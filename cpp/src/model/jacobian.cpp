@@ -1,0 +1,156 @@
+#include "raildyn/model/jacobian.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "raildyn/model/evaluate.hpp"
+
+namespace raildyn {
+namespace {
+
+using Triplets = std::vector<Eigen::Triplet<double>>;
+
+// Structural entries are kept even where a value is zero, so the pattern depends on the
+// topology only (KLU reuses its symbolic factorisation).
+void AddBlock(Triplets& t, int row0, int col0, const MatrixX& block, double scale = 1.0) {
+  for (int c = 0; c < block.cols(); ++c)
+    for (int r = 0; r < block.rows(); ++r)
+      t.emplace_back(row0 + r, col0 + c, scale * block(r, c));
+}
+
+SparseMatrix FromTriplets(int rows, int cols, const Triplets& t) {
+  SparseMatrix m(rows, cols);
+  m.setFromTriplets(t.begin(), t.end());
+  return m;
+}
+
+// Derivatives of one element's wrenches and internal-state derivatives with respect to its
+// local inputs x = (u_1..u_k, u'_1..u'_k, s), by central differences.
+struct ElementDerivatives {
+  MatrixX dw;  // 6k x (12k + ns)
+  MatrixX dg;  // ns x (12k + ns)
+};
+
+ElementDerivatives DifferentiateElement(const Model& model, ForceElementIndex e, const State& state,
+                                        Workspace& ws) {
+  const ForceElement& el = model.force_element(e);
+  const int k = static_cast<int>(el.markers().size());
+  const int ns = el.num_internal_states();
+  const int nx = 12 * k + ns;
+  ElementInput in = GatherElementInput(model, e, state, ws);
+  for (int i = 0; i < ns; ++i) ws.local_states[i] = in.internal_states[i];
+  in.internal_states = ws.local_states.data();
+  ElementOutput out;
+  out.wrenches = ws.local_wrenches.data();
+  out.outputs = ws.local_outputs.data();
+  out.internal_state_derivatives = ws.local_state_derivatives.data();
+
+  auto input = [&](int i) -> double& {
+    if (i < 6 * k) return ws.local_kinematics[static_cast<size_t>(i / 6)].displacement[i % 6];
+    if (i < 12 * k) return ws.local_kinematics[static_cast<size_t>((i - 6 * k) / 6)].velocity[(i - 6 * k) % 6];
+    return ws.local_states[i - 12 * k];
+  };
+  ElementDerivatives d{MatrixX::Zero(6 * k, nx), MatrixX::Zero(ns, nx)};
+  VectorX w_plus(6 * k), g_plus(ns);
+  const double rel = std::cbrt(std::numeric_limits<double>::epsilon());
+  for (int i = 0; i < nx; ++i) {
+    double& x = input(i);
+    const double x0 = x;
+    const double h = rel * (1e-3 + std::abs(x0));
+    x = x0 + h;
+    el.CalcForces(in, out);
+    for (int a = 0; a < k; ++a) w_plus.segment<6>(6 * a) = ws.local_wrenches[static_cast<size_t>(a)];
+    g_plus = ws.local_state_derivatives.head(ns);
+    x = x0 - h;
+    el.CalcForces(in, out);
+    for (int a = 0; a < k; ++a)
+      d.dw.block<6, 1>(6 * a, i) = (w_plus.segment<6>(6 * a) - ws.local_wrenches[static_cast<size_t>(a)]) / (2 * h);
+    if (ns > 0) d.dg.col(i) = (g_plus - ws.local_state_derivatives.head(ns)) / (2 * h);
+    x = x0;
+  }
+  return d;
+}
+
+}  // namespace
+
+SystemJacobian CalcSystemJacobian(const Model& model, const State& state, Workspace& ws) {
+  const int n = model.num_coordinates();
+  const int ns = model.num_internal_states();
+  Triplets tk, tc, tfs, tgq, tgv, tgs;
+  CalcMarkerKinematics(model, state, ws);
+  for (size_t ei = 0; ei < model.force_elements().size(); ++ei) {
+    const ForceElementIndex e(static_cast<int>(ei));
+    const ForceElement& el = model.force_element(e);
+    const int k = static_cast<int>(el.markers().size());
+    const int nse = el.num_internal_states();
+    const int s0 = model.element_state_offset(e);
+    const ElementDerivatives d = DifferentiateElement(model, e, state, ws);
+    for (int a = 0; a < k; ++a) {
+      const Marker& ma = model.marker(el.markers()[static_cast<size_t>(a)]);
+      const bool a_moves = ma.num_dofs > 0;
+      const MatrixX ja = a_moves ? MatrixX(model.MarkerJacobian(el.markers()[static_cast<size_t>(a)])) : MatrixX();
+      for (int b = 0; b < k; ++b) {
+        const Marker& mb = model.marker(el.markers()[static_cast<size_t>(b)]);
+        if (mb.num_dofs == 0) continue;
+        const MatrixX jb = model.MarkerJacobian(el.markers()[static_cast<size_t>(b)]);
+        if (a_moves) {
+          AddBlock(tk, ma.dof_offset, mb.dof_offset, ja.transpose() * d.dw.block(6 * a, 6 * b, 6, 6) * jb, -1.0);
+          AddBlock(tc, ma.dof_offset, mb.dof_offset, ja.transpose() * d.dw.block(6 * a, 6 * k + 6 * b, 6, 6) * jb, -1.0);
+        }
+        if (a == 0 && nse > 0) {
+          AddBlock(tgq, s0, mb.dof_offset, d.dg.block(0, 6 * b, nse, 6) * jb);
+          AddBlock(tgv, s0, mb.dof_offset, d.dg.block(0, 6 * k + 6 * b, nse, 6) * jb);
+        }
+      }
+      if (a_moves && nse > 0) AddBlock(tfs, ma.dof_offset, s0, ja.transpose() * d.dw.block(6 * a, 12 * k, 6, nse));
+    }
+    if (nse > 0) AddBlock(tgs, s0, s0, d.dg.block(0, 12 * k, nse, nse));
+  }
+  for (const ModalCoordinates& mc : model.modal_coordinates())
+    for (int i = 0; i < mc.stiffness.size(); ++i) {
+      tk.emplace_back(mc.offset + i, mc.offset + i, mc.stiffness[i]);
+      tc.emplace_back(mc.offset + i, mc.offset + i, mc.damping[i]);
+    }
+  SystemJacobian jac;
+  jac.K = FromTriplets(n, n, tk);
+  jac.C = FromTriplets(n, n, tc);
+  jac.Fs = FromTriplets(n, ns, tfs);
+  jac.Gq = FromTriplets(ns, n, tgq);
+  jac.Gv = FromTriplets(ns, n, tgv);
+  jac.Gs = FromTriplets(ns, ns, tgs);
+  return jac;
+}
+
+SparseMatrix InverseMassMatrix(const Model& model) {
+  Triplets t;
+  for (size_t b = 0; b < model.mass_blocks().size(); ++b) {
+    const MassBlock& blk = model.mass_blocks()[b];
+    AddBlock(t, blk.offset, blk.offset, MatrixX(model.InverseMassBlock(static_cast<int>(b))));
+  }
+  const int n = model.num_coordinates();
+  return FromTriplets(n, n, t);
+}
+
+SparseMatrix FirstOrderJacobian(const Model& model, const SystemJacobian& jac) {
+  const int n = model.num_coordinates();
+  const int ns = model.num_internal_states();
+  const SparseMatrix minv = InverseMassMatrix(model);
+  const SparseMatrix mk = -(minv * jac.K);
+  const SparseMatrix mc = -(minv * jac.C);
+  const SparseMatrix mf = minv * jac.Fs;
+  Triplets t;
+  for (int i = 0; i < n; ++i) t.emplace_back(i, n + i, 1.0);
+  auto add = [&](const SparseMatrix& m, int r0, int c0) {
+    for (int c = 0; c < m.outerSize(); ++c)
+      for (SparseMatrix::InnerIterator it(m, c); it; ++it) t.emplace_back(r0 + it.row(), c0 + it.col(), it.value());
+  };
+  add(mk, n, 0);
+  add(mc, n, n);
+  add(mf, n, 2 * n);
+  add(jac.Gq, 2 * n, 0);
+  add(jac.Gv, 2 * n, n);
+  add(jac.Gs, 2 * n, 2 * n);
+  return FromTriplets(2 * n + ns, 2 * n + ns, t);
+}
+
+}  // namespace raildyn

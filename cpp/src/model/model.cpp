@@ -1,0 +1,155 @@
+#include "raildyn/model/model.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "raildyn/model/errors.hpp"
+
+namespace raildyn {
+
+std::string FormatNumber(double value) {
+  std::ostringstream os;
+  os.precision(6);
+  os << value;
+  return os.str();
+}
+
+std::string InvalidField(const std::string& kind, const std::string& element, const std::string& field,
+                         const std::string& value, const std::string& expected) {
+  return kind + " '" + element + "': field '" + field + "' = " + value + " is invalid: expected " +
+         expected;
+}
+
+DivergenceError::DivergenceError(double time, std::string component, const std::string& detail)
+    : std::runtime_error("run diverged at t = " + FormatNumber(time) + " s in component '" +
+                         component + "': " + detail),
+      time_(time), component_(std::move(component)) {}
+
+namespace {
+
+template <class Map>
+int FindByName(const Map& map, const std::string& kind, const std::string& name,
+               const std::vector<std::string>& all) {
+  auto it = map.find(name);
+  if (it != map.end()) return it->second;
+  std::string known;
+  const size_t shown = std::min<size_t>(all.size(), 12);
+  for (size_t i = 0; i < shown; ++i) known += (i ? ", " : "") + all[i];
+  if (all.size() > shown) known += ", ... (" + std::to_string(all.size()) + " in all)";
+  throw ModelError("unknown " + kind + " '" + name + "': expected one of: " +
+                   (known.empty() ? "(none defined)" : known));
+}
+
+template <class T>
+std::vector<std::string> Names(const std::vector<T>& items) {
+  std::vector<std::string> names;
+  for (const auto& item : items) names.push_back(item.name);
+  return names;
+}
+
+}  // namespace
+
+BodyIndex Model::FindBody(const std::string& name) const {
+  std::vector<std::string> all;
+  for (const Body& b : bodies_) all.push_back(b.name());
+  return BodyIndex(FindByName(body_by_name_, "body", name, all));
+}
+
+MarkerIndex Model::FindMarker(const std::string& name) const {
+  return MarkerIndex(FindByName(marker_by_name_, "marker", name, Names(markers_)));
+}
+
+ForceElementIndex Model::FindForceElement(const std::string& name) const {
+  std::vector<std::string> all;
+  for (const auto& e : elements_) all.push_back(e->name());
+  return ForceElementIndex(FindByName(element_by_name_, "force element", name, all));
+}
+
+int Model::FindCoordinate(const std::string& name) const {
+  return FindByName(coordinate_by_name_, "coordinate", name, coordinate_names_);
+}
+
+int Model::FindInternalState(const std::string& name) const {
+  return FindByName(internal_state_by_name_, "internal state", name, internal_state_names_);
+}
+
+Eigen::Map<const MatrixX> Model::MarkerJacobian(MarkerIndex index) const {
+  const Marker& m = marker(index);
+  return Eigen::Map<const MatrixX>(jacobian_pool_.data() + m.jacobian_offset, 6, m.num_dofs);
+}
+
+Eigen::Map<const MatrixX> Model::InverseMassBlock(int block) const {
+  const MassBlock& b = mass_blocks_.at(static_cast<size_t>(block));
+  return Eigen::Map<const MatrixX>(inverse_mass_pool_.data() + b.inverse_offset, b.size, b.size);
+}
+
+MatrixX Model::MassMatrix() const {
+  MatrixX m = MatrixX::Zero(num_coordinates_, num_coordinates_);
+  for (size_t b = 0; b < bodies_.size(); ++b) {
+    const int n = bodies_[b].num_dofs();
+    m.block(body_offsets_[b], body_offsets_[b], n, n) = bodies_[b].MassMatrix();
+  }
+  return m;
+}
+
+State Model::MakeState() const {
+  State s;
+  s.q = VectorX::Zero(num_coordinates_);
+  s.v = VectorX::Zero(num_coordinates_);
+  s.s = VectorX::Zero(num_internal_states_);
+  return s;
+}
+
+Workspace Model::MakeWorkspace() const {
+  Workspace ws;
+  ws.marker_kinematics.resize(markers_.size());
+  ws.element_wrenches.assign(static_cast<size_t>(num_wrench_slots_), Vector6::Zero());
+  ws.element_outputs = VectorX::Zero(num_element_outputs_);
+  ws.internal_state_derivatives = VectorX::Zero(num_internal_states_);
+  ws.f_elements = VectorX::Zero(num_coordinates_);
+  ws.f_bodies = VectorX::Zero(num_coordinates_);
+  ws.f_total = VectorX::Zero(num_coordinates_);
+  ws.accelerations = VectorX::Zero(num_coordinates_);
+  size_t max_markers = 0, max_outputs = 0, max_states = 0;
+  for (const auto& e : elements_) {
+    max_markers = std::max(max_markers, e->markers().size());
+    max_outputs = std::max(max_outputs, static_cast<size_t>(e->num_outputs()));
+    max_states = std::max(max_states, static_cast<size_t>(e->num_internal_states()));
+  }
+  ws.local_kinematics.resize(max_markers);
+  ws.local_wrenches.assign(max_markers, Vector6::Zero());
+  ws.local_outputs = VectorX::Zero(static_cast<int>(max_outputs));
+  ws.local_states = VectorX::Zero(static_cast<int>(max_states));
+  ws.local_state_derivatives = VectorX::Zero(static_cast<int>(max_states));
+  return ws;
+}
+
+void Model::CheckFinite(const State& state) const {
+  if (state.q.allFinite() && state.v.allFinite() && state.s.allFinite() && std::isfinite(state.time))
+    return;
+  auto describe = [&](int i) {
+    std::ostringstream os;
+    os << coordinate_names_[static_cast<size_t>(i)] << " = " << FormatNumber(state.q[i])
+       << " (velocity " << FormatNumber(state.v[i]) << ")";
+    return os.str();
+  };
+  for (size_t b = 0; b < bodies_.size(); ++b) {
+    const int off = body_offsets_[b], n = bodies_[b].num_dofs();
+    if (state.q.segment(off, n).allFinite() && state.v.segment(off, n).allFinite()) continue;
+    std::string detail;
+    for (int i = off; i < off + n; ++i) detail += (i > off ? "; " : "") + describe(i);
+    throw DivergenceError(state.time, bodies_[b].name(), "non-finite state: " + detail);
+  }
+  for (size_t e = 0; e < elements_.size(); ++e) {
+    const int off = element_state_offsets_[e], n = elements_[e]->num_internal_states();
+    if (state.s.segment(off, n).allFinite()) continue;
+    std::string detail;
+    for (int i = off; i < off + n; ++i)
+      detail += (i > off ? "; " : "") + internal_state_names_[static_cast<size_t>(i)] + " = " +
+                FormatNumber(state.s[i]);
+    throw DivergenceError(state.time, elements_[e]->name(), "non-finite internal state: " + detail);
+  }
+  throw DivergenceError(state.time, "time", "non-finite time");
+}
+
+}  // namespace raildyn

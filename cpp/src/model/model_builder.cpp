@@ -1,0 +1,195 @@
+#include "raildyn/model/model_builder.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "raildyn/model/errors.hpp"
+
+namespace raildyn {
+
+ModelBuilder::ModelBuilder(double gravity) : gravity_(gravity) {
+  if (!std::isfinite(gravity_))
+    throw ModelError(InvalidField("model", "model", "gravity", FormatNumber(gravity_),
+                                  "a finite acceleration in m/s^2"));
+}
+
+void ModelBuilder::RequireOpen() const {
+  if (finalized_)
+    throw ModelError("model builder: already finalized; make a new ModelBuilder to build another model");
+}
+
+void ModelBuilder::RequireUniqueName(const std::string& kind, const std::string& name) const {
+  if (name.empty()) throw ModelError(kind + ": field 'name' is empty: expected a non-empty name");
+  auto clash = [&](const std::string& other_kind, const std::string& other) {
+    if (other == name)
+      throw ModelError(kind + " '" + name + "': field 'name' is already used by a " + other_kind +
+                       ": expected a unique name");
+  };
+  for (const Body& b : bodies_) clash("body", b.name());
+  for (const Marker& m : markers_) clash("marker", m.name);
+  for (const auto& e : elements_) clash("force element", e->name());
+}
+
+BodyIndex ModelBuilder::AddBody(Body body) {
+  RequireOpen();
+  RequireUniqueName("body", body.name());
+  bodies_.push_back(std::move(body));
+  return BodyIndex(static_cast<int>(bodies_.size()) - 1);
+}
+
+MarkerIndex ModelBuilder::AddMarker(const std::string& name, BodyIndex body, const Vector3& offset) {
+  RequireOpen();
+  RequireUniqueName("marker", name);
+  if (!body.is_valid() || body.value() >= num_bodies())
+    throw ModelError(InvalidField("marker", name, "body", std::to_string(body.value()),
+                                  "the index of a body of this builder"));
+  if (!offset.allFinite())
+    throw ModelError(InvalidField("marker", name, "offset", "non-finite", "finite coordinates in m"));
+  Marker m;
+  m.name = name;
+  m.body = body;
+  m.offset = offset;
+  m.position = bodies_[static_cast<size_t>(body.value())].position() + offset;
+  markers_.push_back(m);
+  return MarkerIndex(num_markers() - 1);
+}
+
+MarkerIndex ModelBuilder::AddNodeMarker(const std::string& name, BodyIndex body, const std::string& node) {
+  RequireOpen();
+  RequireUniqueName("marker", name);
+  if (!body.is_valid() || body.value() >= num_bodies())
+    throw ModelError(InvalidField("marker", name, "body", std::to_string(body.value()),
+                                  "the index of a body of this builder"));
+  const Body& b = bodies_[static_cast<size_t>(body.value())];
+  Marker m;
+  m.name = name;
+  m.body = body;
+  m.node = b.FindNode(node);
+  m.offset = b.modal().nodes[static_cast<size_t>(m.node)].position;
+  m.position = b.position() + m.offset;
+  markers_.push_back(m);
+  return MarkerIndex(num_markers() - 1);
+}
+
+MarkerIndex ModelBuilder::AddGroundMarker(const std::string& name, const Vector3& position) {
+  RequireOpen();
+  RequireUniqueName("marker", name);
+  if (!position.allFinite())
+    throw ModelError(InvalidField("marker", name, "position", "non-finite", "finite coordinates in m"));
+  Marker m;
+  m.name = name;
+  m.position = position;
+  m.offset = position;
+  markers_.push_back(m);
+  return MarkerIndex(num_markers() - 1);
+}
+
+ForceElementIndex ModelBuilder::AddForceElement(std::shared_ptr<const ForceElement> element) {
+  RequireOpen();
+  if (!element) throw ModelError("force element: null element");
+  RequireUniqueName(element->kind(), element->name());
+  for (size_t i = 0; i < element->markers().size(); ++i) {
+    const MarkerIndex m = element->markers()[i];
+    if (!m.is_valid() || m.value() >= num_markers())
+      throw ModelError(InvalidField(element->kind(), element->name(),
+                                    "markers[" + std::to_string(i) + "]", std::to_string(m.value()),
+                                    "the index of a marker of this builder"));
+  }
+  elements_.push_back(std::move(element));
+  return ForceElementIndex(static_cast<int>(elements_.size()) - 1);
+}
+
+std::shared_ptr<const Model> ModelBuilder::Finalize() {
+  RequireOpen();
+  if (bodies_.empty()) throw ModelError("model: no bodies: expected at least one body");
+  finalized_ = true;
+  std::shared_ptr<Model> model(new Model());
+  Model& m = *model;
+  m.gravity_ = gravity_;
+  m.bodies_ = std::move(bodies_);
+  m.markers_ = std::move(markers_);
+  m.elements_ = std::move(elements_);
+
+  // Coordinates: bodies in the order they were added.
+  int offset = 0;
+  for (size_t b = 0; b < m.bodies_.size(); ++b) {
+    const Body& body = m.bodies_[b];
+    m.body_by_name_[body.name()] = static_cast<int>(b);
+    m.body_offsets_.push_back(offset);
+    for (const std::string& c : body.CoordinateNames()) {
+      const std::string full = body.name() + "." + c;
+      m.coordinate_by_name_[full] = static_cast<int>(m.coordinate_names_.size());
+      m.coordinate_names_.push_back(full);
+      m.coordinate_owner_.push_back(body.name());
+    }
+    offset += body.num_dofs();
+  }
+  m.num_coordinates_ = offset;
+
+  // Mass blocks and their inverses (one block per body).
+  m.gravity_force_ = VectorX::Zero(m.num_coordinates_);
+  for (size_t b = 0; b < m.bodies_.size(); ++b) {
+    const Body& body = m.bodies_[b];
+    MassBlock block;
+    block.offset = m.body_offsets_[b];
+    block.size = body.num_dofs();
+    block.inverse_offset = static_cast<int>(m.inverse_mass_pool_.size());
+    if (block.size == 0) continue;
+    const MatrixX mass = body.MassMatrix();
+    Eigen::LLT<MatrixX> llt(mass);
+    if (llt.info() != Eigen::Success)
+      throw ModelError(InvalidField("body", body.name(), "inertia", "singular mass matrix",
+                                    "a positive definite mass matrix"));
+    const MatrixX inverse = llt.solve(MatrixX::Identity(block.size, block.size));
+    m.inverse_mass_pool_.insert(m.inverse_mass_pool_.end(), inverse.data(),
+                                inverse.data() + inverse.size());
+    m.mass_blocks_.push_back(block);
+    m.gravity_force_.segment(block.offset, block.size) = body.GravityForce(gravity_);
+    if (body.is_modal()) {
+      ModalCoordinates mc;
+      mc.body = BodyIndex(static_cast<int>(b));
+      mc.offset = block.offset + static_cast<int>(body.rigid_dofs().size());
+      const VectorX omega = 2.0 * M_PI * body.modal().frequencies;
+      mc.stiffness = omega.array().square();
+      mc.damping = 2.0 * body.modal().damping_ratios.cwiseProduct(omega);
+      m.modal_coordinates_.push_back(mc);
+    }
+  }
+
+  // Markers: constant Jacobians.
+  for (size_t i = 0; i < m.markers_.size(); ++i) {
+    Marker& mk = m.markers_[i];
+    m.marker_by_name_[mk.name] = static_cast<int>(i);
+    mk.jacobian_offset = static_cast<int>(m.jacobian_pool_.size());
+    if (!mk.body.is_valid()) {
+      mk.num_dofs = 0;
+      continue;
+    }
+    const Body& body = m.bodies_[static_cast<size_t>(mk.body.value())];
+    mk.dof_offset = m.body_offsets_[static_cast<size_t>(mk.body.value())];
+    mk.num_dofs = body.num_dofs();
+    const MatrixX j = mk.node >= 0 ? body.NodeJacobian(mk.node) : body.PointJacobian(mk.offset);
+    m.jacobian_pool_.insert(m.jacobian_pool_.end(), j.data(), j.data() + j.size());
+  }
+
+  // Force elements: their internal states, outputs and wrench slots.
+  for (size_t e = 0; e < m.elements_.size(); ++e) {
+    const ForceElement& el = *m.elements_[e];
+    m.element_by_name_[el.name()] = static_cast<int>(e);
+    m.element_state_offsets_.push_back(m.num_internal_states_);
+    m.element_output_offsets_.push_back(m.num_element_outputs_);
+    m.element_wrench_offsets_.push_back(m.num_wrench_slots_);
+    for (const std::string& s : el.internal_state_names()) {
+      const std::string full = el.name() + "." + s;
+      m.internal_state_by_name_[full] = static_cast<int>(m.internal_state_names_.size());
+      m.internal_state_names_.push_back(full);
+      m.internal_state_owner_.push_back(el.name());
+    }
+    m.num_internal_states_ += el.num_internal_states();
+    m.num_element_outputs_ += el.num_outputs();
+    m.num_wrench_slots_ += static_cast<int>(el.markers().size());
+  }
+  return model;
+}
+
+}  // namespace raildyn

@@ -1,0 +1,90 @@
+"""Linear analysis: static equilibrium, linearisation, modes and frequency responses."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from raildyn import _core
+from raildyn.errors import ModelError
+from raildyn.model import Model, State
+
+
+def equilibrium(model: Model, state: State | None = None, method: str = "newton", tolerance: float = 1e-8,
+                max_iterations: int = 50) -> State:
+    """Static equilibrium (preload) from `state` (default: the reference state): q and the
+    internal states with v = 0 such that all forces balance. `method` is "newton" (sparse LU)
+    or "kinsol" (SUNDIALS KINSOL, KLU)."""
+    start = state if state is not None else model.state()
+    options = _core.EquilibriumOptions()
+    options.method = method
+    options.tolerance = tolerance
+    options.max_iterations = max_iterations
+    result = _core.solve_equilibrium(model.core, start.to_core(), options)
+    return State.from_core(model, result.state)
+
+
+@dataclass(frozen=True)
+class LinearSystem:
+    """M q'' + C q' + K q = ... about a state; A is the first-order Jacobian of (q, v, s)."""
+
+    M: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    A: np.ndarray
+    coordinate_names: tuple[str, ...]
+
+
+def linearize(model: Model, state: State | None = None) -> LinearSystem:
+    """Numerical linearisation (element-wise central differences) about `state`."""
+    s = state if state is not None else model.state()
+    lin = _core.linearize(model.core, s.to_core())
+    return LinearSystem(np.array(lin.M), np.array(lin.C), np.array(lin.K), np.array(lin.A),
+                        tuple(model.coordinate_names))
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One mode of the linearised system."""
+
+    frequency: float  #: undamped natural frequency [Hz]
+    damped_frequency: float  #: [Hz]
+    damping_ratio: float
+    kind: str  #: oscillatory, aperiodic or rigid-body
+    eigenvalue: complex
+    shape: np.ndarray  #: coordinate part of the eigenvector
+    participation: tuple[tuple[str, float], ...]  #: (component, kinetic-energy share)
+
+    @property
+    def dominant(self) -> str:
+        return self.participation[0][0] if self.participation else ""
+
+
+def modes(model: Model, state: State | None = None) -> list[Mode]:
+    """Eigenvalues of the linearised system as frequency and damping ratio, sorted by frequency,
+    each naming the components that take part."""
+    s = state if state is not None else model.state()
+    return [
+        Mode(m.frequency, m.damped_frequency, m.damping_ratio, m.kind, complex(m.eigenvalue), np.array(m.shape),
+             tuple((name, float(share)) for name, share in m.participation))
+        for m in _core.calc_modes(model.core, s.to_core())
+    ]
+
+
+def frequency_response(system: LinearSystem, frequencies: Sequence[float], force: np.ndarray) -> np.ndarray:
+    """Complex displacement response X(f) to a harmonic generalised force F e^{i 2 pi f t}:
+    (K - w^2 M + i w C) X = F, one row per frequency. Models with internal states are not
+    second-order: use their first-order Jacobian instead."""
+    n = system.M.shape[0]
+    if system.A.shape[0] != 2 * n:
+        raise ModelError("frequency_response: the model has internal states; a second-order FRF does not apply")
+    force = np.asarray(force, dtype=complex)
+    if force.shape != (n,):
+        raise ModelError(f"frequency_response: field 'force' has shape {force.shape}: expected ({n},)")
+    out = np.empty((len(frequencies), n), dtype=complex)
+    for i, f in enumerate(frequencies):
+        w = 2.0 * np.pi * f
+        out[i] = np.linalg.solve(system.K - w * w * system.M + 1j * w * system.C, force)
+    return out

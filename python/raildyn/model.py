@@ -1,0 +1,358 @@
+"""Building a model from Python objects, and reading its state by name.
+
+Axes: x along the track, y lateral to the right, z downward; roll, pitch, yaw about x, y, z.
+SI units. Kinematics are small-displacement about a reference configuration that moves with the
+track (see ``docs/engine.md``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from raildyn import _core
+from raildyn.errors import ModelError
+
+RIGID_DOFS = ("x", "y", "z", "roll", "pitch", "yaw")
+_AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def _vector(value: float | Sequence[float], size: int, field_path: str) -> np.ndarray:
+    """A vector of `size` values, or a scalar broadcast to it."""
+    array = np.atleast_1d(np.asarray(value, dtype=float))
+    if array.size == 1 and size > 1:
+        array = np.full(size, float(array[0]))
+    if array.shape != (size,):
+        raise ModelError(f"field '{field_path}' has {array.size} values: expected {size}")
+    return array
+
+
+@dataclass(frozen=True)
+class InterfaceNodeSpec:
+    """An interface node of a modal body: position from the centre of gravity [m] and the
+    mass-normalised mode shapes there, a 6 x n array (translations x, y, z, then rotations)."""
+
+    name: str
+    position: Sequence[float]
+    shapes: np.ndarray
+
+
+@dataclass(frozen=True)
+class ModalBodySpec:
+    """Elastic modes of a body: frequencies [Hz], modal damping ratios and interface nodes."""
+
+    frequencies: Sequence[float]
+    damping_ratios: Sequence[float]
+    nodes: Sequence[InterfaceNodeSpec] = ()
+    mode_names: Sequence[str] = ()
+
+
+@dataclass(frozen=True)
+class ForceElementInfo:
+    name: str
+    kind: str
+    outputs: tuple[str, ...]
+    units: tuple[str, ...]
+
+
+class ModelBuilder:
+    """Collects named bodies, markers and force elements; :meth:`finalize` returns the
+    immutable :class:`Model`. Elements refer to markers by name.
+
+    Example::
+
+        b = ModelBuilder(gravity=0.0)
+        b.add_rigid_body("mass", mass=10.0, dofs=["z"])
+        b.add_marker("mass_bottom", "mass")
+        b.add_ground_marker("ground")
+        b.add_spring_damper("spring", "ground", "mass_bottom", stiffness=(0, 0, 1e4))
+        model = b.finalize()
+    """
+
+    def __init__(self, gravity: float = 9.81):
+        self._core = _core.ModelBuilder(float(gravity))
+        self._bodies: dict[str, _core.BodyIndex] = {}
+        self._markers: dict[str, _core.MarkerIndex] = {}
+        self._finalized = False
+
+    # bodies -----------------------------------------------------------------------------------
+    def add_rigid_body(
+        self,
+        name: str,
+        mass: float,
+        inertia: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0),
+        dofs: Iterable[str] = RIGID_DOFS,
+        position: Sequence[float] = (0.0, 0.0, 0.0),
+    ) -> str:
+        """A rigid body with the given active dofs; inertia as (Ixx, Iyy, Izz) or a 3x3 tensor
+        about the centre of gravity [kg m^2], position of the centre of gravity [m]."""
+        return self._add_body(name, mass, inertia, dofs, position, None)
+
+    def add_modal_body(
+        self,
+        name: str,
+        mass: float,
+        inertia: Sequence[float] | np.ndarray,
+        modes: ModalBodySpec,
+        dofs: Iterable[str] = RIGID_DOFS,
+        position: Sequence[float] = (0.0, 0.0, 0.0),
+    ) -> str:
+        """A flexible body: rigid motion plus the elastic modes of `modes`."""
+        return self._add_body(name, mass, inertia, dofs, position, modes)
+
+    def _add_body(self, name, mass, inertia, dofs, position, modes: ModalBodySpec | None) -> str:
+        inertia_array = np.asarray(inertia, dtype=float)
+        if inertia_array.shape == (3,):
+            inertia_array = np.diag(inertia_array)
+        if inertia_array.shape != (3, 3):
+            raise ModelError(
+                f"body '{name}': field 'inertia' has shape {inertia_array.shape}: expected (Ixx, Iyy, Izz) "
+                "or a 3x3 tensor in kg m^2"
+            )
+        dof_list = [dofs] if isinstance(dofs, str) else list(dofs)
+        kwargs = {}
+        if modes is not None:
+            n = len(modes.frequencies)
+            kwargs = dict(
+                frequencies=_vector(modes.frequencies, n, f"{name}.modes.frequencies"),
+                damping_ratios=np.asarray(modes.damping_ratios, dtype=float),
+                mode_names=list(modes.mode_names),
+                nodes=[
+                    (node.name, _vector(node.position, 3, f"{name}.nodes.{node.name}.position"),
+                     np.asarray(node.shapes, dtype=float).reshape(6, n))
+                    for node in modes.nodes
+                ],
+            )
+        index = self._core.add_body(
+            name, float(mass), inertia_array, dof_list, _vector(position, 3, f"{name}.position"), **kwargs
+        )
+        self._bodies[name] = index
+        return name
+
+    # markers ----------------------------------------------------------------------------------
+    def add_marker(self, name: str, body: str, offset: Sequence[float] = (0.0, 0.0, 0.0)) -> str:
+        """A point fixed to `body`, `offset` from its centre of gravity [m]."""
+        self._markers[name] = self._core.add_marker(name, self._body(body, name), _vector(offset, 3, f"{name}.offset"))
+        return name
+
+    def add_node_marker(self, name: str, body: str, node: str) -> str:
+        """A point at interface node `node` of modal body `body`."""
+        self._markers[name] = self._core.add_node_marker(name, self._body(body, name), node)
+        return name
+
+    def add_ground_marker(self, name: str, position: Sequence[float] = (0.0, 0.0, 0.0)) -> str:
+        """A point fixed to the track-following ground frame."""
+        self._markers[name] = self._core.add_ground_marker(name, _vector(position, 3, f"{name}.position"))
+        return name
+
+    # force elements ---------------------------------------------------------------------------
+    def add_spring_damper(
+        self,
+        name: str,
+        marker_i: str,
+        marker_j: str,
+        stiffness: float | Sequence[float] = 0.0,
+        damping: float | Sequence[float] = 0.0,
+        rotational_stiffness: float | Sequence[float] = 0.0,
+        rotational_damping: float | Sequence[float] = 0.0,
+        preload: float | Sequence[float] = 0.0,
+    ) -> str:
+        """Three-direction linear spring-damper from marker i to marker j: stiffness (kx, ky, kz)
+        [N/m], damping [N s/m], rotational stiffness [N m/rad] and damping [N m s/rad], preload
+        wrench on j (6 values) [N, N m]."""
+        self._core.add_spring_damper(
+            name,
+            self._marker(marker_i, name, "marker_i"),
+            self._marker(marker_j, name, "marker_j"),
+            _vector(stiffness, 3, f"{name}.stiffness"),
+            _vector(damping, 3, f"{name}.damping"),
+            _vector(rotational_stiffness, 3, f"{name}.rotational_stiffness"),
+            _vector(rotational_damping, 3, f"{name}.rotational_damping"),
+            _vector(preload, 6, f"{name}.preload"),
+        )
+        return name
+
+    def add_series_spring_damper(
+        self, name: str, marker_i: str, marker_j: str, axis: str, stiffness: float, damping: float
+    ) -> str:
+        """A damper with series stiffness along track axis `axis` ("x", "y" or "z")."""
+        if axis not in _AXES:
+            raise ModelError(f"series spring-damper '{name}': field 'axis' = {axis!r} is invalid: expected x, y or z")
+        self._core.add_series_spring_damper(
+            name, self._marker(marker_i, name, "marker_i"), self._marker(marker_j, name, "marker_j"),
+            _AXES[axis], float(stiffness), float(damping),
+        )
+        return name
+
+    def add_harmonic_force(
+        self,
+        name: str,
+        marker: str,
+        amplitude: float | Sequence[float],
+        frequency: float,
+        phase: float | Sequence[float] = 0.0,
+        constant: float | Sequence[float] = 0.0,
+    ) -> str:
+        """w(t) = amplitude sin(2 pi frequency t + phase) + constant on `marker`
+        (3 force or 6 force-and-moment values)."""
+        amp = np.atleast_1d(np.asarray(amplitude, dtype=float))
+        size = 6 if amp.size == 6 else 3
+        self._core.add_harmonic_force(
+            name, self._marker(marker, name, "marker"), _vector(amp, size, f"{name}.amplitude"), float(frequency),
+            _vector(phase, size, f"{name}.phase"), _vector(constant, size, f"{name}.constant"),
+        )
+        return name
+
+    def finalize(self) -> Model:
+        """Validates and freezes the model."""
+        if self._finalized:
+            raise ModelError("model builder: already finalized; make a new ModelBuilder to build another model")
+        self._finalized = True
+        return Model(self._core.finalize())
+
+    # ------------------------------------------------------------------------------------------
+    def _body(self, body: str, user: str) -> _core.BodyIndex:
+        try:
+            return self._bodies[body]
+        except KeyError:
+            raise ModelError(
+                f"marker '{user}': field 'body' = {body!r} is unknown: expected one of {sorted(self._bodies)}"
+            ) from None
+
+    def _marker(self, marker: str, user: str, field_name: str) -> _core.MarkerIndex:
+        try:
+            return self._markers[marker]
+        except KeyError:
+            raise ModelError(
+                f"force element '{user}': field '{field_name}' = {marker!r} is unknown: expected one of "
+                f"{sorted(self._markers)}"
+            ) from None
+
+
+class Model:
+    """The immutable model (a thin view of the compiled one)."""
+
+    def __init__(self, core: _core.Model):
+        self._core = core
+
+    @property
+    def core(self) -> _core.Model:
+        return self._core
+
+    @property
+    def num_coordinates(self) -> int:
+        return self._core.num_coordinates
+
+    @property
+    def num_internal_states(self) -> int:
+        return self._core.num_internal_states
+
+    @property
+    def coordinate_names(self) -> list[str]:
+        return list(self._core.coordinate_names)
+
+    @property
+    def internal_state_names(self) -> list[str]:
+        return list(self._core.internal_state_names)
+
+    @property
+    def body_names(self) -> list[str]:
+        return list(self._core.body_names)
+
+    @property
+    def marker_names(self) -> list[str]:
+        return list(self._core.marker_names)
+
+    @property
+    def force_elements(self) -> list[ForceElementInfo]:
+        return [ForceElementInfo(n, k, tuple(o), tuple(u)) for n, k, o, u in self._core.force_elements]
+
+    def mass_matrix(self) -> np.ndarray:
+        return np.array(self._core.mass_matrix())
+
+    def state(self) -> State:
+        """The reference state: all coordinates, velocities and internal states zero."""
+        return State(self, self._core.make_state())
+
+    def describe(self) -> dict:
+        """A JSON-serialisable summary (stored in result files)."""
+        return {
+            "bodies": {name: {"offset": self._core.body_offset(name), "dofs": self._core.body_num_dofs(name),
+                              "mass": self._core.body_mass(name)} for name in self.body_names},
+            "markers": self.marker_names,
+            "force_elements": [{"name": e.name, "kind": e.kind} for e in self.force_elements],
+            "coordinates": self.coordinate_names,
+            "internal_states": self.internal_state_names,
+            "gravity": self._core.gravity,
+        }
+
+    def __repr__(self) -> str:
+        return (f"Model({len(self.body_names)} bodies, {self.num_coordinates} coordinates, "
+                f"{len(self.force_elements)} force elements, {self.num_internal_states} internal states)")
+
+
+@dataclass
+class State:
+    """A state of a model, addressed by name: ``state["carbody.z"]`` is a coordinate,
+    ``state.velocity("carbody.z")`` its rate, ``state["yaw_damper.s"]`` an internal state."""
+
+    model: Model
+    _core_state: _core.State = field(repr=False)
+
+    def __post_init__(self):
+        core = self._core_state
+        self.time = float(core.time)
+        self.q = np.array(core.q, dtype=float)
+        self.v = np.array(core.v, dtype=float)
+        self.s = np.array(core.s, dtype=float)
+
+    def _locate(self, name: str) -> tuple[np.ndarray, int]:
+        if name in self.model._core.coordinate_names:
+            return self.q, self.model._core.find_coordinate(name)
+        if name in self.model._core.internal_state_names:
+            return self.s, self.model._core.find_internal_state(name)
+        self.model._core.find_coordinate(name)  # raises ModelError listing the names
+        raise AssertionError("unreachable")
+
+    def __getitem__(self, name: str) -> float:
+        array, index = self._locate(name)
+        return float(array[index])
+
+    def __setitem__(self, name: str, value: float) -> None:
+        array, index = self._locate(name)
+        array[index] = float(value)
+
+    def velocity(self, name: str) -> float:
+        return float(self.v[self.model._core.find_coordinate(name)])
+
+    def set_velocity(self, name: str, value: float) -> None:
+        self.v[self.model._core.find_coordinate(name)] = float(value)
+
+    def as_dict(self) -> dict[str, float]:
+        out = dict(zip(self.model.coordinate_names, self.q.tolist()))
+        out.update({f"d({k})/dt": v for k, v in zip(self.model.coordinate_names, self.v.tolist())})
+        out.update(dict(zip(self.model.internal_state_names, self.s.tolist())))
+        return out
+
+    def to_core(self) -> _core.State:
+        """The compiled core's copy of this state (checks the sizes)."""
+        m = self.model
+        for label, array, size in (("q", self.q, m.num_coordinates), ("v", self.v, m.num_coordinates),
+                                   ("s", self.s, m.num_internal_states)):
+            if array.shape != (size,):
+                raise ModelError(f"state: field '{label}' has shape {array.shape}: expected ({size},)")
+        core = _core.State()
+        core.time = float(self.time)
+        core.q = self.q
+        core.v = self.v
+        core.s = self.s
+        return core
+
+    @classmethod
+    def from_core(cls, model: Model, core: _core.State) -> State:
+        return cls(model, core)
+
+    def copy(self) -> State:
+        return State(self.model, self.to_core())

@@ -1,0 +1,115 @@
+"""Results on disk: a netCDF4 file written chunk by chunk while the run computes it.
+
+Layout: dimension ``time`` (unlimited), coordinate variable ``time`` [s], one variable per
+channel with attributes ``units`` and ``long_name``; global attributes ``raildyn_version``,
+``status`` (running, completed, stopped, diverged, failed), ``message``, ``integrator``,
+``solver_<statistic>`` and ``model`` (JSON). The file is synchronised after every chunk and
+closed properly on failure, so a failed run's file is valid up to the failure.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from raildyn.errors import ModelError
+
+
+class NetCDFSink:
+    """Appends chunks of samples to a netCDF4 file."""
+
+    def __init__(self, path: str | Path, channels: Sequence[tuple[str, str, str]], attributes: Mapping[str, object],
+                 chunk_size: int):
+        import netCDF4  # imported here: only runs that write files need it
+
+        self.path = Path(path)
+        if self.path.suffix not in (".nc", ".nc4", ".netcdf"):
+            raise ModelError(f"output: field 'path' = '{self.path}' is invalid: expected a file ending in .nc")
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._ds = netCDF4.Dataset(self.path, "w", format="NETCDF4")
+        self._ds.createDimension("time", None)
+        time = self._ds.createVariable("time", "f8", ("time",), chunksizes=(chunk_size,))
+        time.units = "s"
+        time.long_name = "simulated time"
+        self._variables = []
+        for name, unit, description in channels:
+            var = self._ds.createVariable(name, "f8", ("time",), chunksizes=(chunk_size,))
+            var.units = unit
+            var.long_name = description
+            self._variables.append(var)
+        self._time = time
+        self._count = 0
+        self.set_attributes({"created": _dt.datetime.now(_dt.timezone.utc).isoformat(), "status": "running",
+                             **attributes})
+        self._ds.sync()
+
+    def set_attributes(self, attributes: Mapping[str, object]) -> None:
+        for key, value in attributes.items():
+            if isinstance(value, (dict, list, tuple)):
+                value = json.dumps(value)
+            elif isinstance(value, bool):
+                value = int(value)
+            self._ds.setncattr(key, value)
+
+    def write(self, times: np.ndarray, values: np.ndarray) -> None:
+        n = len(times)
+        start, stop = self._count, self._count + n
+        self._time[start:stop] = times
+        for j, var in enumerate(self._variables):
+            var[start:stop] = values[:, j]
+        self._count = stop
+        self._ds.sync()
+
+    @property
+    def samples(self) -> int:
+        return self._count
+
+    def close(self, attributes: Mapping[str, object]) -> None:
+        if self._ds.isopen():
+            self.set_attributes(attributes)
+            self._ds.close()
+
+
+class MemorySink:
+    """Keeps the chunks in memory (runs without a file)."""
+
+    def __init__(self, channels: Sequence[tuple[str, str, str]], attributes: Mapping[str, object]):
+        self._channels = list(channels)
+        self._times: list[np.ndarray] = []
+        self._values: list[np.ndarray] = []
+        self.attributes = dict(attributes)
+
+    def write(self, times: np.ndarray, values: np.ndarray) -> None:
+        self._times.append(np.array(times))
+        self._values.append(np.array(values))
+
+    @property
+    def samples(self) -> int:
+        return sum(len(t) for t in self._times)
+
+    def close(self, attributes: Mapping[str, object]) -> None:
+        self.attributes.update(attributes)
+
+    def dataset(self) -> xr.Dataset:
+        times = np.concatenate(self._times) if self._times else np.zeros(0)
+        values = np.concatenate(self._values) if self._values else np.zeros((0, len(self._channels)))
+        data = {
+            name: xr.Variable(("time",), values[:, j], {"units": unit, "long_name": description})
+            for j, (name, unit, description) in enumerate(self._channels)
+        }
+        attrs = {k: (json.dumps(v) if isinstance(v, (dict, list, tuple)) else v) for k, v in self.attributes.items()}
+        return xr.Dataset(data, coords={"time": ("time", times, {"units": "s", "long_name": "simulated time"})},
+                          attrs=attrs)
+
+
+def open_results(path: str | Path) -> xr.Dataset:
+    """Opens a results file written by :func:`raildyn.simulate` (lazily, via xarray)."""
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"results file '{path}' does not exist")
+    return xr.open_dataset(path, engine="netcdf4")

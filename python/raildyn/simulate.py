@@ -1,0 +1,182 @@
+"""Running a model in time: ``raildyn.simulate``."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import xarray as xr
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from raildyn import _core
+from raildyn.errors import DivergenceError, ModelError
+from raildyn.model import Model, State
+from raildyn.results import MemorySink, NetCDFSink
+from raildyn.sensors import Sensor
+
+ProgressCallback = Callable[[float, float, float], bool | None]
+
+
+class IntegratorSettings(BaseModel):
+    """Integrator and its options (see ``docs/engine.md`` for each method's equations)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    method: Literal["zhai", "newmark", "generalized_alpha", "arkode", "cvode"] = "zhai"
+    step: float = Field(1e-4, ge=0.0, description="fixed step, or initial step of adaptive methods [s]")
+    psi: float = Field(0.5, ge=0.0, le=1.0, description="Zhai psi")
+    phi: float = Field(0.5, ge=0.0, le=1.0, description="Zhai phi")
+    beta: float = Field(0.25, description="Newmark beta")
+    gamma: float = Field(0.5, description="Newmark gamma")
+    rho_infinity: float = Field(0.8, ge=0.0, le=1.0, description="generalised-alpha spectral radius")
+    max_newton_iterations: int = Field(8, ge=1)
+    newton_rtol: float = Field(1e-8, gt=0.0)
+    newton_atol: float = Field(1e-12, gt=0.0)
+    rtol: float = Field(1e-6, gt=0.0)
+    atol: float = Field(1e-9, gt=0.0)
+    max_step: float = Field(0.0, ge=0.0)
+    max_num_steps: int = Field(500000, ge=1)
+    linear_solver: Literal["dense", "sparse"] = "dense"
+    order: int = Field(0, ge=0)
+    fixed_step: bool = False
+
+    @classmethod
+    def parse(cls, value: IntegratorSettings | str | dict | None) -> IntegratorSettings:
+        if value is None:
+            return cls()
+        if isinstance(value, cls):
+            return value
+        data = {"method": value} if isinstance(value, str) else dict(value)
+        try:
+            return cls(**data)
+        except ValidationError as err:
+            problems = "; ".join(
+                f"integrator.{'.'.join(str(p) for p in e['loc'])} = {e.get('input')!r}: {e['msg']}"
+                for e in err.errors()
+            )
+            raise ModelError(f"invalid integrator settings: {problems}") from None
+
+    @property
+    def is_fixed_step(self) -> bool:
+        return self.method in ("zhai", "newmark", "generalized_alpha") or (self.method == "arkode" and self.fixed_step)
+
+    def to_core(self) -> _core.IntegratorOptions:
+        options = _core.IntegratorOptions()
+        for key, value in self.model_dump().items():
+            setattr(options, key, value)
+        return options
+
+
+@dataclass
+class Result:
+    """A finished run: the dataset (lazy from the file when one was written), the run status,
+    the solver statistics and the final state."""
+
+    dataset: xr.Dataset
+    status: str
+    statistics: dict[str, float]
+    wall_seconds: float
+    final_state: State
+    path: Path | None = None
+    attributes: dict = field(default_factory=dict)
+
+    @property
+    def real_time_factor(self) -> float:
+        """Wall time / simulated time (below 1: faster than real time)."""
+        t = self.dataset["time"].values
+        span = float(t[-1] - t[0]) if t.size > 1 else 0.0
+        return self.wall_seconds / span if span > 0 else float("inf")
+
+
+def simulate(
+    model: Model,
+    t_end: float,
+    sensors: Sequence[Sensor],
+    *,
+    integrator: IntegratorSettings | str | dict | None = None,
+    output_rate: float | None = None,
+    initial_state: State | None = None,
+    path: str | Path | None = None,
+    chunk_size: int = 4096,
+    progress: ProgressCallback | None = None,
+    progress_interval: float = 0.5,
+    attributes: dict | None = None,
+) -> Result:
+    """Integrates `model` from `initial_state` (default: the reference state at t = 0) to `t_end`.
+
+    Sensors are sampled at `output_rate` [Hz] (default: 1 kHz, or the step rate of a fixed-step
+    integrator if lower). With `path`, samples are streamed to a netCDF4 file in chunks of
+    `chunk_size` (memory stays bounded for any run length) and the returned dataset reads that file
+    lazily; without it they are kept in memory. `progress(t_sim, t_end, wall_seconds)` is called
+    about every `progress_interval` wall seconds; returning False stops the run cleanly.
+
+    Raises :class:`raildyn.DivergenceError` (with ``time`` and ``component``) when the state
+    becomes non-finite, after closing the file with ``status = "diverged"``.
+    """
+    settings = IntegratorSettings.parse(integrator)
+    if not sensors:
+        raise ModelError("simulate: field 'sensors' is empty: expected at least one sensor")
+    state = initial_state if initial_state is not None else model.state()
+    if state.model is not model:
+        raise ModelError("simulate: field 'initial_state' belongs to another model")
+    if output_rate is None:
+        output_rate = min(1000.0, 1.0 / settings.step) if settings.is_fixed_step and settings.step > 0 else 1000.0
+    if not (np.isfinite(output_rate) and output_rate > 0):
+        raise ModelError(f"simulate: field 'output_rate' = {output_rate!r} is invalid: expected a rate > 0 Hz")
+    run = _core.RunOptions()
+    run.t_end = float(t_end)
+    run.output_interval = 1.0 / float(output_rate)
+    run.chunk_size = int(chunk_size)
+    run.progress_interval = float(progress_interval)
+    sim = _core.Simulation(model.core, settings.to_core(), [s.to_core() for s in sensors], run)
+
+    from raildyn import __version__
+
+    attrs = {
+        "raildyn_version": __version__,
+        "integrator": settings.method,
+        "integrator_settings": settings.model_dump(),
+        "output_rate": float(output_rate),
+        "t_end": float(t_end),
+        "model": model.describe(),
+        **(attributes or {}),
+    }
+    channels = sim.channels
+    sink = NetCDFSink(path, channels, attrs, chunk_size) if path is not None else MemorySink(channels, attrs)
+    core_state = state.to_core()
+
+    def on_chunk(times: np.ndarray, values: np.ndarray) -> None:
+        sink.write(times, values)
+
+    try:
+        summary = sim.run(core_state, on_chunk, progress)
+    except DivergenceError as err:
+        sink.close({"status": "diverged", "message": str(err), "failure_time": err.time,
+                    "failure_component": err.component or ""})
+        raise
+    except KeyboardInterrupt:
+        sink.close({"status": "interrupted", "message": "stopped by the user (interrupt)"})
+        raise
+    except BaseException as err:
+        sink.close({"status": "failed", "message": str(err)})
+        raise
+    statistics = {k: float(v) for k, v in summary.statistics.items()}
+    final = {"status": summary.status, "message": "", "wall_seconds": summary.wall_seconds,
+             "samples": summary.samples, "t_reached": summary.t_reached,
+             **{f"solver_{k}": v for k, v in statistics.items()}}
+    sink.close(final)
+    if isinstance(sink, NetCDFSink):
+        from raildyn.results import open_results
+
+        dataset = open_results(sink.path)
+        out_path = sink.path
+    else:
+        dataset = sink.dataset()
+        out_path = None
+    return Result(dataset=dataset, status=summary.status, statistics=statistics, wall_seconds=summary.wall_seconds,
+                  final_state=State.from_core(model, core_state), path=out_path,
+                  attributes=json.loads(json.dumps({k: v for k, v in final.items()})))

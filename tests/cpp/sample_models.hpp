@@ -1,0 +1,119 @@
+#pragma once
+/// @file
+/// Sample models shared by the C++ unit tests and the benchmark programs (as Pinocchio's
+/// multibody/sample-models.hpp): small models whose answers are known in closed form.
+///
+/// Naming (so tests and benchmarks can address channels by name):
+///   ground marker        "ground"
+///   body i               "mass_<i>" (chain), "mass" (single), "carbody"/"equipment" (absorber)
+///   marker at a body cg  "<body>_cg"
+///   spring-damper        "spring_<i>" (chain: into mass_i), "spring" (single)
+/// All motion is vertical (dof "z", track axes: z downward); gravity acts along +z.
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "raildyn/body/body.hpp"
+#include "raildyn/force/harmonic_force.hpp"
+#include "raildyn/force/spring_damper.hpp"
+#include "raildyn/model/model_builder.hpp"
+
+namespace raildyn::samples {
+
+/// Spring-damper parameters acting along z only: stiffness k [N/m], damping c [N s/m].
+inline SpringDamperParams VerticalSpringDamper(double stiffness, double damping) {
+  SpringDamperParams p;
+  p.stiffness[2] = stiffness;
+  p.damping[2] = damping;
+  return p;
+}
+
+/// A point mass that moves along z only, its centre of gravity at `position` [m].
+inline Body VerticalMass(const std::string& name, double mass, const Vector3& position = Vector3::Zero()) {
+  return Body(name, mass, Matrix3::Identity(), {"z"}, position);
+}
+
+/// Single mass-spring-damper on ground: body "mass" (1 dof "mass.z"), marker "mass_cg",
+/// spring-damper "spring" from ground marker "ground" (i) to "mass_cg" (j).
+///   m z'' + c z' + k z = m g,  omega = sqrt(k/m), zeta = c / (2 sqrt(k m)).
+/// Gravity is off unless given (g [m/s^2] along +z, static deflection m g / k).
+inline std::shared_ptr<const Model> MassSpringDamper(double mass, double stiffness, double damping,
+                                                     double gravity = 0.0) {
+  ModelBuilder b(gravity);
+  const BodyIndex body = b.AddBody(VerticalMass("mass", mass));
+  const MarkerIndex ground = b.AddGroundMarker("ground", Vector3(0.0, 0.0, -1.0));
+  const MarkerIndex cg = b.AddMarker("mass_cg", body, Vector3::Zero());
+  b.AddForceElement(std::make_shared<SpringDamper>("spring", ground, cg,
+                                                   VerticalSpringDamper(stiffness, damping)));
+  return b.Finalize();
+}
+
+struct ChainParams {
+  int masses = 10;         ///< N
+  double mass = 1.0;       ///< m of every body [kg]
+  double stiffness = 1e4;  ///< k of every spring [N/m]
+  double damping = 0.0;    ///< c of every spring [N s/m]
+  double gravity = 0.0;    ///< [m/s^2]
+};
+
+/// Fixed-free chain of N equal masses: ground --spring_0-- mass_0 --spring_1-- mass_1 ... mass_{N-1}.
+/// Coordinates "mass_<i>.z" in chain order; K = k * tridiag(-1, 2, -1) with K(N-1, N-1) = k.
+/// Undamped eigenfrequencies: omega_j = 2 sqrt(k/m) sin((2j - 1) pi / (2 (2N + 1))), j = 1..N.
+inline std::shared_ptr<const Model> Chain(const ChainParams& p) {
+  ModelBuilder b(p.gravity);
+  MarkerIndex previous = b.AddGroundMarker("ground", Vector3::Zero());
+  for (int i = 0; i < p.masses; ++i) {
+    const std::string name = "mass_" + std::to_string(i);
+    const BodyIndex body = b.AddBody(VerticalMass(name, p.mass, Vector3(0.0, 0.0, -1.0 - i)));
+    const MarkerIndex cg = b.AddMarker(name + "_cg", body, Vector3::Zero());
+    b.AddForceElement(std::make_shared<SpringDamper>("spring_" + std::to_string(i), previous, cg,
+                                                     VerticalSpringDamper(p.stiffness, p.damping)));
+    previous = cg;
+  }
+  return b.Finalize();
+}
+
+/// The 2-DOF main system with a dynamic vibration absorber of seed 002 (under-chassis equipment
+/// as a DVA, "Study on Vibration Reduction Design of Suspended Equipment of High Speed Railway
+/// Vehicles", eqs. (1)-(2) and Tab. 3):
+///   m1 x1'' + k1 x1 + c2 (x1' - x2') + k2 (x1 - x2) = F0 sin(2 pi f t)
+///   m2 x2'' = k2 (x1 - x2) + c2 (x1' - x2')
+/// Defaults: car body m1 = 32650 kg whose first vertical bending (11.625 Hz) is the main system,
+/// k1 = m1 (2 pi 11.625)^2; equipment m2 = 6400 kg on rubber k2 = 28550 N/mm (tuned 10.63 Hz),
+/// c2 = 2 xi sqrt(k2 m2) with the natural-rubber damping ratio xi = 0.06 (seed section 4);
+/// cooling-fan excitation F0 = 3200 N at 25 Hz on the main mass (eq. (1)).
+/// Bodies "carbody", "equipment"; elements "carbody_support" (k1), "equipment_mount" (k2, c2),
+/// "fan_excitation" (harmonic force, only if `excitation`).
+struct AbsorberParams {
+  double m1 = 32650.0;
+  double k1 = 32650.0 * (2.0 * M_PI * 11.625) * (2.0 * M_PI * 11.625);
+  double m2 = 6400.0;
+  double k2 = 28550e3;
+  double damping_ratio = 0.06;  ///< xi of the absorber, c2 = 2 xi sqrt(k2 m2)
+  bool excitation = true;
+  double force_amplitude = 3200.0;    ///< F0 [N]
+  double force_frequency = 25.0;      ///< [Hz]
+  double c2() const { return 2.0 * damping_ratio * std::sqrt(k2 * m2); }
+};
+
+inline std::shared_ptr<const Model> Absorber(const AbsorberParams& p = {}) {
+  ModelBuilder b(0.0);
+  const BodyIndex main = b.AddBody(VerticalMass("carbody", p.m1, Vector3(0.0, 0.0, -2.0)));
+  const BodyIndex absorber = b.AddBody(VerticalMass("equipment", p.m2, Vector3(0.0, 0.0, -1.0)));
+  const MarkerIndex ground = b.AddGroundMarker("ground", Vector3::Zero());
+  const MarkerIndex main_cg = b.AddMarker("carbody_cg", main, Vector3::Zero());
+  const MarkerIndex absorber_cg = b.AddMarker("equipment_cg", absorber, Vector3::Zero());
+  b.AddForceElement(std::make_shared<SpringDamper>("carbody_support", ground, main_cg,
+                                                   VerticalSpringDamper(p.k1, 0.0)));
+  b.AddForceElement(std::make_shared<SpringDamper>("equipment_mount", main_cg, absorber_cg,
+                                                   VerticalSpringDamper(p.k2, p.c2())));
+  if (p.excitation) {
+    HarmonicForceParams f;
+    f.amplitude[2] = p.force_amplitude;
+    f.frequency = p.force_frequency;
+    b.AddForceElement(std::make_shared<HarmonicForce>("fan_excitation", main_cg, f));
+  }
+  return b.Finalize();
+}
+
+}  // namespace raildyn::samples
