@@ -1,0 +1,3 @@
+from raildyn.cli import main
+
+main()

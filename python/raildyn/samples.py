@@ -1,0 +1,124 @@
+"""Small models shared by the verification manual, the tests, the examples and the benchmarks
+(as Pinocchio's sample models): each is hand-computable."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from raildyn.model import Model, ModelBuilder
+
+
+def single_mass(mass: float, stiffness: float, damping: float = 0.0, gravity: float = 0.0) -> Model:
+    """A mass on a vertical spring-damper to ground: body ``mass`` (dof z), marker ``mass_cg``,
+    element ``spring``."""
+    b = ModelBuilder(gravity=gravity)
+    b.add_rigid_body("mass", mass=mass, dofs=["z"])
+    b.add_marker("mass_cg", "mass")
+    b.add_ground_marker("ground")
+    b.add_spring_damper("spring", "ground", "mass_cg", stiffness=(0.0, 0.0, stiffness), damping=(0.0, 0.0, damping))
+    return b.finalize()
+
+
+def chain(n: int, mass: float, stiffness: float, damping: float = 0.0, gravity: float = 0.0) -> Model:
+    """Fixed-free chain of `n` equal masses (dof z): ground - k - m_0 - k - m_1 ... - m_{n-1}.
+    Bodies ``m{i}``, elements ``k{i}`` (k0 to ground)."""
+    if n < 1:
+        raise ValueError("chain: n must be >= 1")
+    b = ModelBuilder(gravity=gravity)
+    b.add_ground_marker("ground")
+    previous = "ground"
+    for i in range(n):
+        b.add_rigid_body(f"m{i}", mass=mass, dofs=["z"], position=(0.0, 0.0, -float(i)))
+        b.add_marker(f"m{i}_cg", f"m{i}")
+        b.add_spring_damper(f"k{i}", previous, f"m{i}_cg", stiffness=(0.0, 0.0, stiffness),
+                            damping=(0.0, 0.0, damping))
+        previous = f"m{i}_cg"
+    return b.finalize()
+
+
+def chain_frequencies(n: int, mass: float, stiffness: float) -> np.ndarray:
+    """Closed-form natural frequencies [Hz] of the fixed-free chain:
+    omega_j = 2 sqrt(k/m) sin((2j - 1) pi / (2 (2n + 1))), j = 1..n."""
+    j = np.arange(1, n + 1)
+    return 2.0 * np.sqrt(stiffness / mass) * np.sin((2 * j - 1) * np.pi / (2 * (2 * n + 1))) / (2.0 * np.pi)
+
+
+@dataclass(frozen=True)
+class AbsorberParameters:
+    """Main mass m1 on k1 (the carbody mode) with an absorber m2 on k2, c2 (the equipment),
+    seed 002 eq. (1)-(2). Defaults: seed 002 Tab. 3 (m2 = 6400 kg, mu = 0.196,
+    f_a = 11.625 Hz, gamma_opt = 0.9144, i.e. f_d = 10.63 Hz)."""
+
+    m2: float = 6400.0
+    mu: float = 0.196
+    f_main: float = 11.625
+    gamma: float = 0.9144
+    xi: float = 0.1
+
+    @property
+    def m1(self) -> float:
+        return self.m2 / self.mu
+
+    @property
+    def k1(self) -> float:
+        return self.m1 * (2 * np.pi * self.f_main) ** 2
+
+    @property
+    def k2(self) -> float:
+        return self.m2 * (2 * np.pi * self.gamma * self.f_main) ** 2
+
+    @property
+    def c2(self) -> float:
+        return 2.0 * self.xi * np.sqrt(self.m2 * self.k2)
+
+
+def absorber(p: AbsorberParameters, force_amplitude: float = 0.0, force_frequency: float = 0.0) -> Model:
+    """The 2-DOF main-mass/absorber model: bodies ``main`` and ``absorber`` (dof z), elements
+    ``main_spring`` (k1), ``absorber_mount`` (k2, c2) and, with a force, ``excitation`` on the
+    main mass: F0 sin(2 pi f t)."""
+    b = ModelBuilder(gravity=0.0)
+    b.add_rigid_body("main", mass=p.m1, dofs=["z"])
+    b.add_rigid_body("absorber", mass=p.m2, dofs=["z"], position=(0.0, 0.0, 0.5))
+    b.add_marker("main_cg", "main")
+    b.add_marker("absorber_cg", "absorber")
+    b.add_ground_marker("ground")
+    b.add_spring_damper("main_spring", "ground", "main_cg", stiffness=(0.0, 0.0, p.k1))
+    b.add_spring_damper("absorber_mount", "main_cg", "absorber_cg", stiffness=(0.0, 0.0, p.k2),
+                        damping=(0.0, 0.0, p.c2))
+    if force_amplitude:
+        b.add_harmonic_force("excitation", "main_cg", amplitude=(0.0, 0.0, force_amplitude),
+                             frequency=force_frequency)
+    return b.finalize()
+
+
+def absorber_response(p: AbsorberParameters, lam: np.ndarray | float) -> np.ndarray:
+    """Seed 002 eq. (5): main-mass acceleration amplitude normalised as A1 / (delta_st omega_a^2),
+    delta_st = F0/k1, against lambda = omega / omega_a (closed form).
+
+    Eq. (5) is Den Hartog's form, whose damping ratio is c2 / (2 m2 omega_a). The seed defines
+    xi = c2 / (2 sqrt(m2 k2)) = c2 / (2 m2 gamma omega_a), so its 2 xi lambda terms stand for
+    2 xi gamma lambda; that substitution is made here (derived from eq. (1)-(2); the fixed
+    points do not depend on it)."""
+    lam = np.asarray(lam, dtype=float)
+    g, mu = p.gamma, p.mu
+    xi = p.xi * p.gamma
+    num = lam**4 * ((g**2 - lam**2) ** 2 + (2 * xi * lam) ** 2)
+    den = ((1 - lam**2) * (g**2 - lam**2) - mu * g**2 * lam**2) ** 2 + (1 - (1 + mu) * lam**2) ** 2 * (2 * xi * lam) ** 2
+    return np.sqrt(num / den)
+
+
+def absorber_fixed_points(mu: float, gamma: float) -> tuple[float, float]:
+    """Frequency ratios lambda_P < lambda_Q of the two points every damping ratio's response passes
+    through (Den Hartog): roots of lambda^4 - 2 lambda^2 (1 + gamma^2 + mu gamma^2)/(2 + mu)
+    + 2 gamma^2/(2 + mu) = 0."""
+    b = 2 * (1 + gamma**2 + mu * gamma**2) / (2 + mu)
+    c = 2 * gamma**2 / (2 + mu)
+    disc = np.sqrt(b * b - 4 * c)
+    return float(np.sqrt((b - disc) / 2)), float(np.sqrt((b + disc) / 2))
+
+
+def fixed_point_height(mu: float, lam: float) -> float:
+    """Response at a fixed point, from the xi -> infinity limit of eq. (5): lambda^2/|1 - (1+mu) lambda^2|."""
+    return lam**2 / abs(1 - (1 + mu) * lam**2)
