@@ -20,19 +20,16 @@ void ModelBuilder::RequireOpen() const {
 
 void ModelBuilder::RequireUniqueName(const std::string& kind, const std::string& name) const {
   if (name.empty()) throw ModelError(kind + ": field 'name' is empty: expected a non-empty name");
-  auto clash = [&](const std::string& other_kind, const std::string& other) {
-    if (other == name)
-      throw ModelError(kind + " '" + name + "': field 'name' is already used by a " + other_kind +
-                       ": expected a unique name");
-  };
-  for (const Body& b : bodies_) clash("body", b.name());
-  for (const Marker& m : markers_) clash("marker", m.name);
-  for (const auto& e : elements_) clash("force element", e->name());
+  auto it = kind_by_name_.find(name);
+  if (it != kind_by_name_.end())
+    throw ModelError(kind + " '" + name + "': field 'name' is already used by a " + it->second +
+                     ": expected a unique name");
 }
 
 BodyIndex ModelBuilder::AddBody(Body body) {
   RequireOpen();
   RequireUniqueName("body", body.name());
+  kind_by_name_.emplace(body.name(), "body");
   bodies_.push_back(std::move(body));
   return BodyIndex(static_cast<int>(bodies_.size()) - 1);
 }
@@ -50,6 +47,7 @@ MarkerIndex ModelBuilder::AddMarker(const std::string& name, BodyIndex body, con
   m.body = body;
   m.offset = offset;
   m.position = bodies_[static_cast<size_t>(body.value())].position() + offset;
+  kind_by_name_.emplace(name, "marker");
   markers_.push_back(m);
   return MarkerIndex(num_markers() - 1);
 }
@@ -67,6 +65,7 @@ MarkerIndex ModelBuilder::AddNodeMarker(const std::string& name, BodyIndex body,
   m.node = b.FindNode(node);
   m.offset = b.modal().nodes[static_cast<size_t>(m.node)].position;
   m.position = b.position() + m.offset;
+  kind_by_name_.emplace(name, "marker");
   markers_.push_back(m);
   return MarkerIndex(num_markers() - 1);
 }
@@ -80,6 +79,7 @@ MarkerIndex ModelBuilder::AddGroundMarker(const std::string& name, const Vector3
   m.name = name;
   m.position = position;
   m.offset = position;
+  kind_by_name_.emplace(name, "marker");
   markers_.push_back(m);
   return MarkerIndex(num_markers() - 1);
 }
@@ -95,6 +95,7 @@ ForceElementIndex ModelBuilder::AddForceElement(std::shared_ptr<const ForceEleme
                                     "markers[" + std::to_string(i) + "]", std::to_string(m.value()),
                                     "the index of a marker of this builder"));
   }
+  kind_by_name_.emplace(element->name(), "force element");
   elements_.push_back(std::move(element));
   return ForceElementIndex(static_cast<int>(elements_.size()) - 1);
 }

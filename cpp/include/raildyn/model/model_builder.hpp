@@ -4,6 +4,7 @@
 /// the per-component state offsets and freezes the result.
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "raildyn/model/model.hpp"
@@ -39,6 +40,7 @@ class ModelBuilder {
   std::vector<Body> bodies_;
   std::vector<Marker> markers_;
   std::vector<std::shared_ptr<const ForceElement>> elements_;
+  std::unordered_map<std::string, std::string> kind_by_name_;  // every name used, and its kind
 };
 
 }  // namespace raildyn

@@ -1,0 +1,27 @@
+"""The verification manual (``raildyn verify``) as tests: each case's checks must all pass.
+References and tolerances are stated in each check (see raildyn/verification/)."""
+
+import pytest
+
+from raildyn import verification
+
+
+@pytest.mark.parametrize("case", verification.cases(), ids=lambda c: c.id)
+def test_case(case):
+    checks = case.run()
+    assert checks, f"{case.id} produced no checks"
+    failed = [c for c in checks if not c.passed]
+    assert not failed, "\n".join(
+        f"{c.id}: {c.quantity}: value {c.value!r}, reference {c.reference!r} ± {c.allowed!r} ({c.source})"
+        for c in failed
+    )
+    for c in checks:
+        assert c.source and c.quantity and c.tolerance >= 0
+
+
+def test_manual_can_fail():
+    """A check outside its tolerance is reported as failed (the manual is not a rubber stamp)."""
+    bad = verification.Check("x", "engine", "q", reference=1.0, value=1.1, tolerance=0.05, source="s", relative=True)
+    good = verification.Check("x", "engine", "q", reference=1.0, value=1.04, tolerance=0.05, source="s", relative=True)
+    nan = verification.Check("x", "engine", "q", reference=0.0, value=float("nan"), tolerance=1.0, source="s")
+    assert (bad.passed, good.passed, nan.passed) == (False, True, False)
