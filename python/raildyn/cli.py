@@ -74,9 +74,9 @@ def demo(
     ds = open_results(result.path)
     table = Table(title=f"demo: {duration:g} s simulated in {result.wall_seconds:.2f} s "
                         f"(real-time factor {result.real_time_factor:.4f})")
-    for col in ("channel", "unit", "r.m.s. (t > 1 s)", "max |.|"):
+    steady = demo_case.steady_mask(ds["time"].values)
+    for col in ("channel", "unit", f"r.m.s. (t >= {ds['time'].values[steady][0]:g} s)", "max |.|"):
         table.add_column(col)
-    steady = ds["time"].values >= 1.0
     for name in ds.data_vars:
         values = ds[name].values[steady]
         table.add_row(name, ds[name].attrs.get("units", ""), f"{(values**2).mean() ** 0.5:.4g}",

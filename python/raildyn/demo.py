@@ -129,6 +129,11 @@ def run_demo(out_dir: str | Path = "demo_results", duration: float = 4.0, progre
     return result, figure
 
 
+def steady_mask(t: np.ndarray) -> np.ndarray:
+    """Samples after the start-up transient: t >= 1 s, or the last three quarters of a short run."""
+    return t >= min(1.0, 0.25 * float(t[-1]))
+
+
 def plot_demo(result: Result, model: Model, path: Path) -> Path:
     import matplotlib
 
@@ -139,7 +144,7 @@ def plot_demo(result: Result, model: Model, path: Path) -> Path:
     ds = result.dataset
     t = ds["time"].values
     fs = 1.0 / float(t[1] - t[0])
-    steady = t >= 1.0
+    steady = steady_mask(t)
     fig, axes = plt.subplots(2, 2, figsize=(12, 7.5), constrained_layout=True)
     ax = axes[0, 0]
     for name in ("floor_centre.acc_z", "equipment.acc_z"):

@@ -121,7 +121,7 @@ class ModelBuilder:
                 mode_names=list(modes.mode_names),
                 nodes=[
                     (node.name, _vector(node.position, 3, f"{name}.nodes.{node.name}.position"),
-                     np.asarray(node.shapes, dtype=float).reshape(6, n))
+                     np.atleast_2d(np.asarray(node.shapes, dtype=float)))
                     for node in modes.nodes
                 ],
             )
@@ -236,6 +236,13 @@ class Model:
 
     def __init__(self, core: _core.Model):
         self._core = core
+        self._coordinate_index = {name: i for i, name in enumerate(core.coordinate_names)}
+        self._internal_state_index = {name: i for i, name in enumerate(core.internal_state_names)}
+
+    def coordinate_index(self, name: str) -> int:
+        """Index of a coordinate in q and v; ModelError listing the names if unknown."""
+        index = self._coordinate_index.get(name)
+        return self._core.find_coordinate(name) if index is None else index
 
     @property
     def core(self) -> _core.Model:
@@ -309,12 +316,9 @@ class State:
         self.s = np.array(core.s, dtype=float)
 
     def _locate(self, name: str) -> tuple[np.ndarray, int]:
-        if name in self.model._core.coordinate_names:
-            return self.q, self.model._core.find_coordinate(name)
-        if name in self.model._core.internal_state_names:
-            return self.s, self.model._core.find_internal_state(name)
-        self.model._core.find_coordinate(name)  # raises ModelError listing the names
-        raise AssertionError("unreachable")
+        if name in self.model._internal_state_index:
+            return self.s, self.model._internal_state_index[name]
+        return self.q, self.model.coordinate_index(name)  # raises ModelError listing the names
 
     def __getitem__(self, name: str) -> float:
         array, index = self._locate(name)
@@ -325,10 +329,10 @@ class State:
         array[index] = float(value)
 
     def velocity(self, name: str) -> float:
-        return float(self.v[self.model._core.find_coordinate(name)])
+        return float(self.v[self.model.coordinate_index(name)])
 
     def set_velocity(self, name: str, value: float) -> None:
-        self.v[self.model._core.find_coordinate(name)] = float(value)
+        self.v[self.model.coordinate_index(name)] = float(value)
 
     def as_dict(self) -> dict[str, float]:
         out = dict(zip(self.model.coordinate_names, self.q.tolist()))
