@@ -283,8 +283,13 @@ class Model:
         """The reference state: all coordinates, velocities and internal states zero."""
         return State(self, self._core.make_state())
 
-    def describe(self) -> dict:
-        """A JSON-serialisable summary (stored in result files)."""
+    def describe(self, max_items: int = 2000) -> dict:
+        """A JSON-serialisable summary (stored in result files). Lists of more than `max_items`
+        bodies, markers or coordinates are given as counts only, to bound the file attribute."""
+        if max(len(self.body_names), self.num_coordinates, len(self.marker_names)) > max_items:
+            return {"bodies": len(self.body_names), "markers": len(self.marker_names),
+                    "force_elements": len(self.force_elements), "coordinates": self.num_coordinates,
+                    "internal_states": self.num_internal_states, "gravity": self._core.gravity}
         return {
             "bodies": {name: {"offset": self._core.body_offset(name), "dofs": self._core.body_num_dofs(name),
                               "mass": self._core.body_mass(name)} for name in self.body_names},

@@ -5,6 +5,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include <Eigen/SVD>
 #include <Eigen/SparseLU>
 #include <cmath>
 #include <cstdlib>
@@ -37,6 +38,38 @@ void RequireStaticStiffness(const Model& model, const SparseMatrix& jac) {
                       " coordinate(s) have no stiffness (" + free +
                       (count > 8 ? ", ..." : "") +
                       "); remove the dof from the body or connect it with a spring");
+}
+
+// A singular static Jacobian whose columns are all non-zero: a group of bodies that can move
+// together without any stiffness (e.g. two masses joined to each other but not to the ground).
+// Names the coordinates of the free motion from the null space (dense SVD, small models only).
+void RequireNonSingular(const Model& model, const SparseMatrix& jac) {
+  Eigen::SparseLU<SparseMatrix> lu;
+  lu.compute(jac);
+  if (lu.info() == Eigen::Success) return;
+  const int n = model.num_coordinates();
+  std::string detail = " (" + lu.lastErrorMessage() + ")";
+  if (jac.rows() <= 3000) {
+    Eigen::BDCSVD<MatrixX> svd(MatrixX(jac), Eigen::ComputeFullV);
+    const VectorX sv = svd.singularValues();
+    const int last = static_cast<int>(sv.size()) - 1;
+    if (last >= 0) {
+      const VectorX null = svd.matrixV().col(last);
+      const double peak = null.cwiseAbs().maxCoeff();
+      std::string names;
+      int shown = 0;
+      for (int i = 0; i < null.size() && shown < 8; ++i)
+        if (std::abs(null[i]) >= 0.3 * peak) {
+          names += (names.empty() ? "" : ", ") +
+                   (i < n ? model.coordinate_names()[static_cast<size_t>(i)]
+                          : model.internal_state_names()[static_cast<size_t>(i - n)]);
+          ++shown;
+        }
+      detail = ": a motion without stiffness involves " + names;
+    }
+  }
+  throw SolverError("static equilibrium is undefined: the static stiffness matrix is singular" + detail +
+                    "; support the group of bodies or remove the dof");
 }
 
 double ForceScale(const Model& model, const VectorX& r0) {
@@ -87,7 +120,11 @@ EquilibriumResult SolveEquilibrium(std::shared_ptr<const Model> model_ptr, const
   };
   auto unknowns = [&]() { return Eigen::Map<VectorX>(N_VGetArrayPointer(z.get()), n + ns); };
   const double scale = ForceScale(model, residual());
-  RequireStaticStiffness(model, system.CalcStaticJacobian(start));
+  {
+    const SparseMatrix jac0 = system.CalcStaticJacobian(start);
+    RequireStaticStiffness(model, jac0);
+    RequireNonSingular(model, jac0);
+  }
 
   EquilibriumResult result;
   if (options.method == "newton") {

@@ -56,9 +56,10 @@ void GeneralizedAlphaIntegrator::Initialize(const State& initial) {
   model_->CheckFinite(initial);
   x_ = x_new_ = x_mid_ = initial;
   t0_ = initial.time;
-  steps_ = 0;
+  steps_ = evaluations_ = jacobians_ = newton_iterations_ = max_iterations_in_step_ = 0;
   Evaluate(*model_, x_, ws_);
   ++evaluations_;
+  CheckFiniteEvaluation(*model_, x_, ws_);
   a_ = ws_.accelerations;  // consistent initial acceleration
   g_ = ws_.internal_state_derivatives;
   have_factorization_ = false;
@@ -149,8 +150,8 @@ void GeneralizedAlphaIntegrator::Step() {
   bool converged = have_factorization_ && Newton(false);
   if (!converged) converged = Newton(true);
   if (!converged) {
-    State at = x_new_;
-    model_->CheckFinite(at);  // a non-finite iterate names its component
+    model_->CheckFinite(x_new_);                  // a non-finite iterate names its component,
+    CheckFiniteEvaluation(*model_, x_mid_, ws_);  // and so does a non-finite force
     throw SolverError(name() + ": Newton iteration did not converge in " +
                       std::to_string(options_.max_newton_iterations) + " iterations at t = " +
                       FormatNumber(x_new_.time) + " s with a fresh Jacobian; reduce the step (" +

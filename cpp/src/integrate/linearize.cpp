@@ -28,6 +28,7 @@ std::vector<Mode> CalcModes(const Model& model, const State& state) {
   const Eigen::MatrixXcd vectors = solver.eigenvectors();
   const double largest = lambda.size() ? lambda.cwiseAbs().maxCoeff() : 0.0;
   std::vector<Mode> modes;
+  bool odd_zero = false;  // a free coordinate gives a double zero eigenvalue: one rigid-body mode
   for (int i = 0; i < lambda.size(); ++i) {
     const std::complex<double> l = lambda[i];
     if (l.imag() < 0.0) continue;  // one of each conjugate pair
@@ -35,6 +36,8 @@ std::vector<Mode> CalcModes(const Model& model, const State& state) {
     mode.eigenvalue = l;
     const double magnitude = std::abs(l);
     if (magnitude <= 1e-9 * std::max(1.0, largest)) {
+      odd_zero = !odd_zero;
+      if (!odd_zero) continue;
       mode.kind = "rigid-body";
       mode.eigenvalue = 0.0;
     } else {

@@ -85,7 +85,7 @@ int FirstOrderSystem::Rhs(double t, N_Vector y, N_Vector ydot) {
     model_->CheckFinite(x_);
     Evaluate(*model_, x_, ws_);
     ++rhs_evaluations_;
-    CheckResult(t, ws_.accelerations, "acceleration");
+    CheckFiniteEvaluation(*model_, x_, ws_);
     double* d = N_VGetArrayPointer(ydot);
     Eigen::Map<VectorX>(d, n_) = x_.v;
     Eigen::Map<VectorX>(d + n_, n_) = ws_.accelerations;

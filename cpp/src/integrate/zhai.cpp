@@ -22,6 +22,7 @@ void ZhaiIntegrator::Initialize(const State& initial) {
   x_ = initial;
   t0_ = initial.time;
   steps_ = 0;
+  evaluations_ = 0;
   have_previous_ = false;
   model_->CheckFinite(x_);
 }
@@ -30,6 +31,7 @@ void ZhaiIntegrator::Step() {
   const double h = step();
   Evaluate(*model_, x_, ws_);
   ++evaluations_;
+  CheckFiniteEvaluation(*model_, x_, ws_);
   const VectorX& a = ws_.accelerations;
   const VectorX& g = ws_.internal_state_derivatives;
   if (!have_previous_) {

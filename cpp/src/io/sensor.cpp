@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "raildyn/model/errors.hpp"
 #include "raildyn/model/evaluate.hpp"
@@ -27,6 +28,9 @@ std::string CoordinateUnit(const Model& model, int i, const std::string& base) {
 }
 
 }  // namespace
+
+static void SampleEnergies(const Model& model, const std::vector<Sensor>& sensors, const State& state,
+                           Workspace& ws, double* row);
 
 Sensor ResolveSensor(const Model& model, const SensorSpec& spec) {
   if (spec.name.empty()) throw ModelError("sensor: field 'name' is empty: expected a channel name");
@@ -127,6 +131,7 @@ std::vector<Sensor> ResolveSensors(const Model& model, const std::vector<SensorS
 void SampleSensors(const Model& model, const std::vector<Sensor>& sensors, const State& state,
                    Workspace& ws, double* row) {
   Evaluate(model, state, ws);
+  CheckFiniteEvaluation(model, state, ws);
   bool energy = false;
   for (size_t i = 0; i < sensors.size(); ++i) {
     const Sensor& s = sensors[i];
@@ -162,7 +167,15 @@ void SampleSensors(const Model& model, const std::vector<Sensor>& sensors, const
     }
     row[i] = value;
   }
-  if (!energy) return;
+  if (energy) SampleEnergies(model, sensors, state, ws, row);
+  for (size_t i = 0; i < sensors.size(); ++i)
+    if (!std::isfinite(row[i]))
+      throw DivergenceError(state.time, "sensor '" + sensors[i].name + "'",
+                            "non-finite value " + FormatNumber(row[i]) + " of " + sensors[i].description);
+}
+
+static void SampleEnergies(const Model& model, const std::vector<Sensor>& sensors, const State& state,
+                           Workspace& ws, double* row) {
   // Energy channels last: they re-run the kinematics stage.
   for (size_t i = 0; i < sensors.size(); ++i) {
     switch (sensors[i].kind) {

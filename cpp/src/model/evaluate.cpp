@@ -1,5 +1,7 @@
 #include "raildyn/model/evaluate.hpp"
 
+#include "raildyn/model/errors.hpp"
+
 namespace raildyn {
 
 void CalcMarkerKinematics(const Model& model, const State& state, Workspace& ws) {
@@ -105,6 +107,33 @@ void Evaluate(const Model& model, const State& state, Workspace& ws) {
   CalcForceElements(model, state, ws);
   CalcGeneralizedForces(model, state, ws);
   CalcAccelerations(model, ws);
+}
+
+void CheckFiniteEvaluation(const Model& model, const State& state, const Workspace& ws) {
+  if (ws.accelerations.allFinite() && ws.internal_state_derivatives.allFinite()) return;
+  std::string culprit;
+  for (size_t e = 0; e < model.force_elements().size() && culprit.empty(); ++e) {
+    const ForceElementIndex index(static_cast<int>(e));
+    const int slot0 = model.element_wrench_offset(index);
+    for (size_t k = 0; k < model.force_element(index).markers().size(); ++k)
+      if (!ws.element_wrenches[static_cast<size_t>(slot0) + k].allFinite()) {
+        culprit = "; force element '" + model.force_element(index).name() + "' (" +
+                  model.force_element(index).kind() + ") produced a non-finite wrench";
+        break;
+      }
+  }
+  for (int i = 0; i < ws.accelerations.size(); ++i)
+    if (!std::isfinite(ws.accelerations[i]))
+      throw DivergenceError(state.time, model.coordinate_owner(i),
+                            "non-finite acceleration of " + model.coordinate_names()[static_cast<size_t>(i)] +
+                                " = " + FormatNumber(ws.accelerations[i]) + " (coordinate " +
+                                FormatNumber(state.q[i]) + ", velocity " + FormatNumber(state.v[i]) + ")" + culprit);
+  for (int i = 0; i < ws.internal_state_derivatives.size(); ++i)
+    if (!std::isfinite(ws.internal_state_derivatives[i]))
+      throw DivergenceError(state.time, model.internal_state_owner(i),
+                            "non-finite rate of internal state " +
+                                model.internal_state_names()[static_cast<size_t>(i)] + " = " +
+                                FormatNumber(ws.internal_state_derivatives[i]) + culprit);
 }
 
 double CalcKineticEnergy(const Model& model, const State& state) {

@@ -27,11 +27,12 @@ DivergenceError::DivergenceError(double time, std::string component, const std::
 
 namespace {
 
-template <class Map>
-int FindByName(const Map& map, const std::string& kind, const std::string& name,
-               const std::vector<std::string>& all) {
+// `names` is only called on a miss, so a lookup costs O(1).
+template <class Map, class Names>
+int FindByName(const Map& map, const std::string& kind, const std::string& name, Names&& names) {
   auto it = map.find(name);
   if (it != map.end()) return it->second;
+  const std::vector<std::string> all = names();
   std::string known;
   const size_t shown = std::min<size_t>(all.size(), 12);
   for (size_t i = 0; i < shown; ++i) known += (i ? ", " : "") + all[i];
@@ -50,27 +51,31 @@ std::vector<std::string> Names(const std::vector<T>& items) {
 }  // namespace
 
 BodyIndex Model::FindBody(const std::string& name) const {
-  std::vector<std::string> all;
-  for (const Body& b : bodies_) all.push_back(b.name());
-  return BodyIndex(FindByName(body_by_name_, "body", name, all));
+  return BodyIndex(FindByName(body_by_name_, "body", name, [&] {
+    std::vector<std::string> all;
+    for (const Body& b : bodies_) all.push_back(b.name());
+    return all;
+  }));
 }
 
 MarkerIndex Model::FindMarker(const std::string& name) const {
-  return MarkerIndex(FindByName(marker_by_name_, "marker", name, Names(markers_)));
+  return MarkerIndex(FindByName(marker_by_name_, "marker", name, [&] { return Names(markers_); }));
 }
 
 ForceElementIndex Model::FindForceElement(const std::string& name) const {
-  std::vector<std::string> all;
-  for (const auto& e : elements_) all.push_back(e->name());
-  return ForceElementIndex(FindByName(element_by_name_, "force element", name, all));
+  return ForceElementIndex(FindByName(element_by_name_, "force element", name, [&] {
+    std::vector<std::string> all;
+    for (const auto& e : elements_) all.push_back(e->name());
+    return all;
+  }));
 }
 
 int Model::FindCoordinate(const std::string& name) const {
-  return FindByName(coordinate_by_name_, "coordinate", name, coordinate_names_);
+  return FindByName(coordinate_by_name_, "coordinate", name, [&] { return coordinate_names_; });
 }
 
 int Model::FindInternalState(const std::string& name) const {
-  return FindByName(internal_state_by_name_, "internal state", name, internal_state_names_);
+  return FindByName(internal_state_by_name_, "internal state", name, [&] { return internal_state_names_; });
 }
 
 Eigen::Map<const MatrixX> Model::MarkerJacobian(MarkerIndex index) const {

@@ -19,6 +19,11 @@ void CalcAccelerations(const Model& model, Workspace& ws);
 /// Runs all four stages.
 void Evaluate(const Model& model, const State& state, Workspace& ws);
 
+/// Throws DivergenceError naming the first body (and the force element, if one produced a
+/// non-finite wrench) whose acceleration or internal-state derivative is non-finite after
+/// Evaluate(). Cheap when all is finite.
+void CheckFiniteEvaluation(const Model& model, const State& state, const Workspace& ws);
+
 /// Gathers one element's input (time, local copy of its markers' kinematics, its states) from
 /// the workspace after stage 1.
 ElementInput GatherElementInput(const Model& model, ForceElementIndex e, const State& state,
