@@ -16,11 +16,6 @@ ForceElement::ForceElement(std::string name, std::vector<MarkerIndex> markers,
     throw ModelError("force element '" + name_ + "': one unit per output expected");
 }
 
-void ForceElement::CalcForces(const ElementInput& in, const ElementOutput& out) const {
-  for (size_t i = 0; i < markers_.size(); ++i) out.wrenches[i].setZero();
-  DoCalcForces(in, out);
-}
-
 void ForceElement::CalcEquilibriumInternalStates(const ElementInput&, double* states) const {
   for (int i = 0; i < num_internal_states(); ++i) states[i] = 0.0;
 }

@@ -4,19 +4,24 @@
 
 namespace raildyn {
 
+// The marker Jacobians are 6 x n column-major blocks: products are sums of fixed-size 6-vectors,
+// which Eigen vectorises whatever n is (1 for a chain mass, 6 + modes for a carbody).
 void CalcMarkerKinematics(const Model& model, const State& state, Workspace& ws) {
   const auto& markers = model.markers();
+  const double* pool = model.jacobian_data();
+  const double* q = state.q.data();
+  const double* v = state.v.data();
   for (size_t i = 0; i < markers.size(); ++i) {
     const Marker& mk = markers[i];
     MarkerKinematics& k = ws.marker_kinematics[i];
-    if (mk.num_dofs == 0) {
-      k.displacement.setZero();
-      k.velocity.setZero();
-      continue;
+    k.displacement.setZero();
+    k.velocity.setZero();
+    const double* j = pool + mk.jacobian_offset;
+    for (int c = 0; c < mk.num_dofs; ++c) {
+      const Eigen::Map<const Vector6> column(j + 6 * c);
+      k.displacement += column * q[mk.dof_offset + c];
+      k.velocity += column * v[mk.dof_offset + c];
     }
-    const auto j = model.MarkerJacobian(MarkerIndex(static_cast<int>(i)));
-    k.displacement.noalias() = j * state.q.segment(mk.dof_offset, mk.num_dofs);
-    k.velocity.noalias() = j * state.v.segment(mk.dof_offset, mk.num_dofs);
   }
 }
 
@@ -34,6 +39,7 @@ ElementInput GatherElementInput(const Model& model, ForceElementIndex e, const S
 }
 
 void CalcForceElements(const Model& model, const State& state, Workspace& ws) {
+  for (Vector6& w : ws.element_wrenches) w.setZero();
   const auto& elements = model.force_elements();
   for (size_t e = 0; e < elements.size(); ++e) {
     const ForceElementIndex index(static_cast<int>(e));
@@ -41,14 +47,10 @@ void CalcForceElements(const Model& model, const State& state, Workspace& ws) {
     ElementInput in;
     in.time = state.time;
     in.internal_states = state.s.data() + model.element_state_offset(index);
-    // Markers of an element are read in place when they are contiguous in the workspace;
-    // otherwise gathered into the local copy.
-    const auto& markers = el.markers();
-    bool contiguous = true;
-    for (size_t i = 1; i < markers.size(); ++i)
-      contiguous = contiguous && markers[i].value() == markers[0].value() + static_cast<int>(i);
-    if (contiguous && !markers.empty()) {
-      in.markers = &ws.marker_kinematics[static_cast<size_t>(markers[0].value())];
+    // An element's markers are read in place when they are consecutive; otherwise gathered.
+    const int first = model.element_consecutive_markers(index);
+    if (first >= 0) {
+      in.markers = &ws.marker_kinematics[static_cast<size_t>(first)];
     } else {
       in = GatherElementInput(model, index, state, ws);
     }
@@ -73,17 +75,15 @@ void CalcBodyForces(const Model& model, const State& state, Workspace& ws) {
 
 void CalcGeneralizedForces(const Model& model, const State& state, Workspace& ws) {
   ws.f_elements.setZero();
-  const auto& elements = model.force_elements();
-  for (size_t e = 0; e < elements.size(); ++e) {
-    const auto& markers = elements[e]->markers();
-    const int slot0 = model.element_wrench_offset(ForceElementIndex(static_cast<int>(e)));
-    for (size_t i = 0; i < markers.size(); ++i) {
-      const Marker& mk = model.marker(markers[i]);
-      if (mk.num_dofs == 0) continue;
-      const Vector6& w = ws.element_wrenches[static_cast<size_t>(slot0) + i];
-      ws.f_elements.segment(mk.dof_offset, mk.num_dofs).noalias() +=
-          model.MarkerJacobian(markers[i]).transpose() * w;
-    }
+  const auto& markers = model.markers();
+  const auto& slot_markers = model.slot_markers();
+  const double* pool = model.jacobian_data();
+  double* f = ws.f_elements.data();
+  for (size_t slot = 0; slot < slot_markers.size(); ++slot) {
+    const Marker& mk = markers[static_cast<size_t>(slot_markers[slot])];
+    const Vector6& w = ws.element_wrenches[slot];
+    const double* j = pool + mk.jacobian_offset;
+    for (int c = 0; c < mk.num_dofs; ++c) f[mk.dof_offset + c] += Eigen::Map<const Vector6>(j + 6 * c).dot(w);
   }
   CalcBodyForces(model, state, ws);
   ws.f_total = model.gravity_force() + ws.f_elements + ws.f_bodies;

@@ -58,10 +58,12 @@ ElementDerivatives DifferentiateElement(const Model& model, ForceElementIndex e,
     const double x0 = x;
     const double h = rel * (1e-3 + std::abs(x0));
     x = x0 + h;
+    for (int a = 0; a < k; ++a) ws.local_wrenches[static_cast<size_t>(a)].setZero();
     el.CalcForces(in, out);
     for (int a = 0; a < k; ++a) w_plus.segment<6>(6 * a) = ws.local_wrenches[static_cast<size_t>(a)];
     g_plus = ws.local_state_derivatives.head(ns);
     x = x0 - h;
+    for (int a = 0; a < k; ++a) ws.local_wrenches[static_cast<size_t>(a)].setZero();
     el.CalcForces(in, out);
     for (int a = 0; a < k; ++a)
       d.dw.block<6, 1>(6 * a, i) = (w_plus.segment<6>(6 * a) - ws.local_wrenches[static_cast<size_t>(a)]) / (2 * h);

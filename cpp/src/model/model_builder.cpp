@@ -186,6 +186,13 @@ std::shared_ptr<const Model> ModelBuilder::Finalize() {
       m.internal_state_names_.push_back(full);
       m.internal_state_owner_.push_back(el.name());
     }
+    const auto& mk = el.markers();
+    bool consecutive = !mk.empty();
+    for (size_t i = 0; i < mk.size(); ++i) {
+      m.slot_markers_.push_back(mk[i].value());
+      consecutive = consecutive && mk[i].value() == mk[0].value() + static_cast<int>(i);
+    }
+    m.element_consecutive_markers_.push_back(consecutive ? mk[0].value() : -1);
     m.num_internal_states_ += el.num_internal_states();
     m.num_element_outputs_ += el.num_outputs();
     m.num_wrench_slots_ += static_cast<int>(el.markers().size());

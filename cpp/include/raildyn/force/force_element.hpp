@@ -50,8 +50,9 @@ class ForceElement {
   const std::vector<std::string>& output_names() const { return output_names_; }
   const std::vector<std::string>& output_units() const { return output_units_; }
 
-  /// Computes wrenches (zeroed first), outputs and internal state derivatives.
-  void CalcForces(const ElementInput& in, const ElementOutput& out) const;
+  /// Computes wrenches, outputs and internal state derivatives. The caller zeroes the wrenches
+  /// (the pipeline clears all of them at once); an element adds to or sets its own.
+  void CalcForces(const ElementInput& in, const ElementOutput& out) const { DoCalcForces(in, out); }
   double CalcPotentialEnergy(const ElementInput& in) const { return DoCalcPotentialEnergy(in); }
   double CalcPower(const ElementInput& in) const { return DoCalcPower(in); }
   /// Internal states at which the element is in equilibrium for the given kinematics (used to

@@ -75,6 +75,12 @@ class Model {
   int element_output_offset(ForceElementIndex i) const { return element_output_offsets_.at(i.value()); }
   int element_wrench_offset(ForceElementIndex i) const { return element_wrench_offsets_.at(i.value()); }
   int num_wrench_slots() const { return num_wrench_slots_; }
+  /// Marker of each wrench slot (attachment of an element to a marker), slot order.
+  const std::vector<int>& slot_markers() const { return slot_markers_; }
+  /// First marker of an element whose markers are consecutive (read in place), or -1.
+  int element_consecutive_markers(ForceElementIndex i) const { return element_consecutive_markers_[i.value()]; }
+  /// Raw Jacobian pool: marker m's 6 x num_dofs block starts at markers()[m].jacobian_offset.
+  const double* jacobian_data() const { return jacobian_pool_.data(); }
   int num_element_outputs() const { return num_element_outputs_; }
 
   /// "carbody.z", "carbody.mode[0]", ... one per coordinate; "yaw_damper.s" per internal state.
@@ -120,6 +126,7 @@ class Model {
   int num_element_outputs_ = 0;
   std::vector<int> body_offsets_;
   std::vector<int> element_state_offsets_, element_output_offsets_, element_wrench_offsets_;
+  std::vector<int> slot_markers_, element_consecutive_markers_;
   std::vector<std::string> coordinate_names_, internal_state_names_;
   std::vector<std::string> coordinate_owner_, internal_state_owner_;
   std::vector<double> jacobian_pool_;
