@@ -65,6 +65,51 @@ void RegisterModel(py::module_& m) {
       .def_readwrite("s", &State::s)
       .def("copy", [](const State& s) { return State(s); });
 
+  py::class_<Model, std::shared_ptr<Model>>(m, "Model")
+      .def_property_readonly("num_coordinates", &Model::num_coordinates)
+      .def_property_readonly("num_internal_states", &Model::num_internal_states)
+      .def_property_readonly("gravity", &Model::gravity)
+      .def_property_readonly("coordinate_names", &Model::coordinate_names)
+      .def_property_readonly("internal_state_names", &Model::internal_state_names)
+      .def_property_readonly("body_names",
+                             [](const Model& md) {
+                               std::vector<std::string> n;
+                               for (const Body& b : md.bodies()) n.push_back(b.name());
+                               return n;
+                             })
+      .def_property_readonly("marker_names",
+                             [](const Model& md) {
+                               std::vector<std::string> n;
+                               for (const Marker& mk : md.markers()) n.push_back(mk.name);
+                               return n;
+                             })
+      .def_property_readonly("force_elements",
+                             [](const Model& md) {
+                               std::vector<std::tuple<std::string, std::string, std::vector<std::string>,
+                                                      std::vector<std::string>>> out;
+                               for (const auto& e : md.force_elements())
+                                 out.emplace_back(e->name(), e->kind(), e->output_names(), e->output_units());
+                               return out;
+                             })
+      .def("body_offset", [](const Model& md, const std::string& name) { return md.body_offset(md.FindBody(name)); })
+      .def("body_num_dofs", [](const Model& md, const std::string& name) { return md.body(md.FindBody(name)).num_dofs(); })
+      .def("body_mass", [](const Model& md, const std::string& name) { return md.body(md.FindBody(name)).mass(); })
+      .def("find_coordinate", &Model::FindCoordinate)
+      .def("find_internal_state", &Model::FindInternalState)
+      .def("coordinate_owner", &Model::coordinate_owner)
+      .def("marker_jacobian", [](const Model& md, const std::string& name) {
+        return MatrixX(md.MarkerJacobian(md.FindMarker(name)));
+      })
+      .def("mass_matrix", &Model::MassMatrix)
+      .def_property_readonly("gravity_force", &Model::gravity_force)
+      .def("make_state", &Model::MakeState)
+      .def("check_finite", &Model::CheckFinite)
+      .def("evaluate", &EvaluateToDict, py::arg("state"))
+      .def("stiffness_matrix", [](const Model& md, const State& s) {
+        Workspace ws = md.MakeWorkspace();
+        return MatrixX(CalcSystemJacobian(md, s, ws).K);
+      });
+
   py::class_<ModelBuilder>(m, "ModelBuilder")
       .def(py::init<double>(), py::arg("gravity") = 9.81)
       .def(
@@ -123,51 +168,6 @@ void RegisterModel(py::module_& m) {
           py::arg("constant"))
       // The model is immutable: no mutating method is bound, the const is cast away for the holder.
       .def("finalize", [](ModelBuilder& b) { return std::const_pointer_cast<Model>(b.Finalize()); });
-
-  py::class_<Model, std::shared_ptr<Model>>(m, "Model")
-      .def_property_readonly("num_coordinates", &Model::num_coordinates)
-      .def_property_readonly("num_internal_states", &Model::num_internal_states)
-      .def_property_readonly("gravity", &Model::gravity)
-      .def_property_readonly("coordinate_names", &Model::coordinate_names)
-      .def_property_readonly("internal_state_names", &Model::internal_state_names)
-      .def_property_readonly("body_names",
-                             [](const Model& md) {
-                               std::vector<std::string> n;
-                               for (const Body& b : md.bodies()) n.push_back(b.name());
-                               return n;
-                             })
-      .def_property_readonly("marker_names",
-                             [](const Model& md) {
-                               std::vector<std::string> n;
-                               for (const Marker& mk : md.markers()) n.push_back(mk.name);
-                               return n;
-                             })
-      .def_property_readonly("force_elements",
-                             [](const Model& md) {
-                               std::vector<std::tuple<std::string, std::string, std::vector<std::string>,
-                                                      std::vector<std::string>>> out;
-                               for (const auto& e : md.force_elements())
-                                 out.emplace_back(e->name(), e->kind(), e->output_names(), e->output_units());
-                               return out;
-                             })
-      .def("body_offset", [](const Model& md, const std::string& name) { return md.body_offset(md.FindBody(name)); })
-      .def("body_num_dofs", [](const Model& md, const std::string& name) { return md.body(md.FindBody(name)).num_dofs(); })
-      .def("body_mass", [](const Model& md, const std::string& name) { return md.body(md.FindBody(name)).mass(); })
-      .def("find_coordinate", &Model::FindCoordinate)
-      .def("find_internal_state", &Model::FindInternalState)
-      .def("coordinate_owner", &Model::coordinate_owner)
-      .def("marker_jacobian", [](const Model& md, const std::string& name) {
-        return MatrixX(md.MarkerJacobian(md.FindMarker(name)));
-      })
-      .def("mass_matrix", &Model::MassMatrix)
-      .def_property_readonly("gravity_force", &Model::gravity_force)
-      .def("make_state", &Model::MakeState)
-      .def("check_finite", &Model::CheckFinite)
-      .def("evaluate", &EvaluateToDict, py::arg("state"))
-      .def("stiffness_matrix", [](const Model& md, const State& s) {
-        Workspace ws = md.MakeWorkspace();
-        return MatrixX(CalcSystemJacobian(md, s, ws).K);
-      });
 }
 
 }  // namespace raildyn::python

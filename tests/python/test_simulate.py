@@ -145,3 +145,33 @@ def test_internal_states_integrate_with_every_method(method):
     work = np.concatenate([[0.0], np.cumsum(0.5 * (p[1:] + p[:-1]) * np.diff(t))])
     assert e[-1] < 0.5 * e[0]  # it does dissipate
     np.testing.assert_allclose(e - work, e[0], atol=1e-3 * e[0])
+
+
+def test_ctrl_c_stops_cleanly_and_keeps_the_file(tmp_path):
+    """A real SIGINT to a process in the middle of a run: the file is closed as interrupted with the
+    samples up to the interrupt, and the process exits with KeyboardInterrupt."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = tmp_path / "long.nc"
+    script = f"""
+import raildyn as rd
+from raildyn import samples, sensors
+m = samples.chain(200, 100.0, 1e6)
+print("ready", flush=True)
+rd.simulate(m, 1e6, [sensors.coordinate("m0.z")], integrator={{"method": "zhai", "step": 1e-4}},
+            output_rate=1000.0, path=r"{path}", chunk_size=100, progress_interval=0.05)
+"""
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    for line in proc.stdout:  # an editable install may print its rebuild first
+        if line.strip() == "ready":
+            break
+    time.sleep(1.5)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode != 0 and "KeyboardInterrupt" in err
+    ds = rd.open_results(path)
+    assert ds.attrs["status"] == "interrupted"
+    assert ds.sizes["time"] >= 100
