@@ -25,7 +25,7 @@ void AppendSparse(std::vector<Eigen::Triplet<double>>& t, const SparseMatrix& m,
 
 GeneralizedAlphaIntegrator::GeneralizedAlphaIntegrator(std::shared_ptr<const Model> model,
                                                        const IntegratorOptions& options, bool newmark)
-    : Integrator(std::move(model), options), newmark_(newmark) {
+    : FixedStepIntegrator(std::move(model), options), newmark_(newmark) {
   if (newmark_) {
     beta_ = options_.beta;
     gamma_ = options_.gamma;
@@ -165,16 +165,6 @@ void GeneralizedAlphaIntegrator::Step() {
   ++steps_;
   x_.time = t0_ + static_cast<double>(steps_) * step();
   model_->CheckFinite(x_);
-}
-
-void GeneralizedAlphaIntegrator::AdvanceTo(double t_out, State& state) {
-  const double h = step();
-  const long target = std::lround((t_out - t0_) / h);
-  if (std::abs(t0_ + static_cast<double>(target) * h - t_out) > 1e-6 * h)
-    throw ModelError(InvalidField("integrator", name(), "output time", FormatNumber(t_out),
-                                  "a whole number of steps of " + FormatNumber(h) + " s from the start"));
-  while (steps_ < target) Step();
-  state = x_;
 }
 
 IntegratorStatistics GeneralizedAlphaIntegrator::Statistics() const {

@@ -128,12 +128,16 @@ SparseMatrix FirstOrderSystem::CalcStaticJacobian(const State& state) {
   return j;
 }
 
+void FirstOrderSystem::UnpackStatic(N_Vector z) {
+  const double* d = N_VGetArrayPointer(z);
+  x_.q = Eigen::Map<const VectorX>(d, n_);
+  x_.v.setZero();
+  x_.s = Eigen::Map<const VectorX>(d + n_, ns_);
+}
+
 int FirstOrderSystem::StaticResidual(N_Vector z, N_Vector r) {
   try {
-    const double* d = N_VGetArrayPointer(z);
-    x_.q = Eigen::Map<const VectorX>(d, n_);
-    x_.v.setZero();
-    x_.s = Eigen::Map<const VectorX>(d + n_, ns_);
+    UnpackStatic(z);
     model_->CheckFinite(x_);
     Evaluate(*model_, x_, ws_);
     ++rhs_evaluations_;
@@ -150,10 +154,7 @@ int FirstOrderSystem::StaticResidual(N_Vector z, N_Vector r) {
 
 int FirstOrderSystem::StaticJacobian(N_Vector z, SUNMatrix jac) {
   try {
-    const double* d = N_VGetArrayPointer(z);
-    x_.q = Eigen::Map<const VectorX>(d, n_);
-    x_.v.setZero();
-    x_.s = Eigen::Map<const VectorX>(d + n_, ns_);
+    UnpackStatic(z);
     CopyToSunMatrix(CalcStaticJacobian(x_), jac);
     return 0;
   } catch (...) {

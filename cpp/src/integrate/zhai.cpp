@@ -8,7 +8,7 @@
 namespace raildyn {
 
 ZhaiIntegrator::ZhaiIntegrator(std::shared_ptr<const Model> model, const IntegratorOptions& options)
-    : Integrator(std::move(model), options) {
+    : FixedStepIntegrator(std::move(model), options) {
   if (!(std::isfinite(options_.psi) && options_.psi >= 0.0 && options_.psi <= 1.0))
     throw ModelError(InvalidField("integrator", "zhai", "psi", FormatNumber(options_.psi), "0 <= psi <= 1"));
   if (!(std::isfinite(options_.phi) && options_.phi >= 0.0 && options_.phi <= 1.0))
@@ -50,16 +50,6 @@ void ZhaiIntegrator::Step() {
   ++steps_;
   x_.time = t0_ + static_cast<double>(steps_) * h;
   model_->CheckFinite(x_);
-}
-
-void ZhaiIntegrator::AdvanceTo(double t_out, State& state) {
-  const double h = step();
-  const long target = std::lround((t_out - t0_) / h);
-  if (std::abs(t0_ + static_cast<double>(target) * h - t_out) > 1e-6 * h)
-    throw ModelError(InvalidField("integrator", "zhai", "output time", FormatNumber(t_out),
-                                  "a whole number of steps of " + FormatNumber(h) + " s from the start"));
-  while (steps_ < target) Step();
-  state = x_;
 }
 
 IntegratorStatistics ZhaiIntegrator::Statistics() const {

@@ -26,6 +26,12 @@ void ModelBuilder::RequireUniqueName(const std::string& kind, const std::string&
                      ": expected a unique name");
 }
 
+void ModelBuilder::RequireBody(const std::string& marker, BodyIndex body) const {
+  if (!body.is_valid() || body.value() >= num_bodies())
+    throw ModelError(InvalidField("marker", marker, "body", std::to_string(body.value()),
+                                  "the index of a body of this builder"));
+}
+
 BodyIndex ModelBuilder::AddBody(Body body) {
   RequireOpen();
   RequireUniqueName("body", body.name());
@@ -37,9 +43,7 @@ BodyIndex ModelBuilder::AddBody(Body body) {
 MarkerIndex ModelBuilder::AddMarker(const std::string& name, BodyIndex body, const Vector3& offset) {
   RequireOpen();
   RequireUniqueName("marker", name);
-  if (!body.is_valid() || body.value() >= num_bodies())
-    throw ModelError(InvalidField("marker", name, "body", std::to_string(body.value()),
-                                  "the index of a body of this builder"));
+  RequireBody(name, body);
   if (!offset.allFinite())
     throw ModelError(InvalidField("marker", name, "offset", "non-finite", "finite coordinates in m"));
   Marker m;
@@ -55,9 +59,7 @@ MarkerIndex ModelBuilder::AddMarker(const std::string& name, BodyIndex body, con
 MarkerIndex ModelBuilder::AddNodeMarker(const std::string& name, BodyIndex body, const std::string& node) {
   RequireOpen();
   RequireUniqueName("marker", name);
-  if (!body.is_valid() || body.value() >= num_bodies())
-    throw ModelError(InvalidField("marker", name, "body", std::to_string(body.value()),
-                                  "the index of a body of this builder"));
+  RequireBody(name, body);
   const Body& b = bodies_[static_cast<size_t>(body.value())];
   Marker m;
   m.name = name;

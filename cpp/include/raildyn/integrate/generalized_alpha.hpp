@@ -21,18 +21,17 @@
 
 namespace raildyn {
 
-class GeneralizedAlphaIntegrator final : public Integrator {
+class GeneralizedAlphaIntegrator final : public FixedStepIntegrator {
  public:
   GeneralizedAlphaIntegrator(std::shared_ptr<const Model> model, const IntegratorOptions& options,
                              bool newmark);
   std::string name() const override { return newmark_ ? "newmark" : "generalized_alpha"; }
-  bool is_fixed_step() const override { return true; }
   void Initialize(const State& initial) override;
-  void AdvanceTo(double t_out, State& state) override;
   IntegratorStatistics Statistics() const override;
 
  private:
-  void Step();
+  void Step() override;
+  const State& current_state() const override { return x_; }
   bool Newton(bool fresh_jacobian);
   void FactorizeIterationMatrix(const State& at);
   bool newmark_;
@@ -43,8 +42,7 @@ class GeneralizedAlphaIntegrator final : public Integrator {
   Eigen::SparseLU<SparseMatrix> lu_;
   bool pattern_analyzed_ = false;
   bool have_factorization_ = false;
-  double t0_ = 0.0;
-  long steps_ = 0, evaluations_ = 0, jacobians_ = 0, newton_iterations_ = 0;
+  long evaluations_ = 0, jacobians_ = 0, newton_iterations_ = 0;
   long max_iterations_in_step_ = 0;
 };
 

@@ -66,6 +66,22 @@ class Integrator {
   IntegratorOptions options_;
 };
 
+/// Base of the fixed-step methods: time is t0 + k h (no accumulation), and an output time must be
+/// a whole number of steps from the start.
+class FixedStepIntegrator : public Integrator {
+ public:
+  bool is_fixed_step() const override { return true; }
+  void AdvanceTo(double t_out, State& state) override;
+
+ protected:
+  using Integrator::Integrator;
+  /// One step from current_state() at t0 + k h to t0 + (k + 1) h; increments steps_.
+  virtual void Step() = 0;
+  virtual const State& current_state() const = 0;
+  double t0_ = 0.0;
+  long steps_ = 0;
+};
+
 /// Throws ModelError naming the field for an unknown method or an invalid option.
 std::unique_ptr<Integrator> MakeIntegrator(std::shared_ptr<const Model> model,
                                            const IntegratorOptions& options);

@@ -70,6 +70,7 @@ class FirstOrderSystem {
 
  private:
   void CheckResult(double t, const VectorX& values, const char* what);
+  void UnpackStatic(N_Vector z);  // z = (q, s), v = 0
   std::shared_ptr<const Model> model_;
   int n_ = 0, ns_ = 0;
   State x_;

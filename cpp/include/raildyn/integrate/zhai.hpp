@@ -12,23 +12,20 @@
 
 namespace raildyn {
 
-class ZhaiIntegrator final : public Integrator {
+class ZhaiIntegrator final : public FixedStepIntegrator {
  public:
   ZhaiIntegrator(std::shared_ptr<const Model> model, const IntegratorOptions& options);
   std::string name() const override { return "zhai"; }
-  bool is_fixed_step() const override { return true; }
   void Initialize(const State& initial) override;
-  void AdvanceTo(double t_out, State& state) override;
   IntegratorStatistics Statistics() const override;
 
  private:
-  void Step();
+  void Step() override;
+  const State& current_state() const override { return x_; }
   State x_;
   Workspace ws_;
   VectorX a_prev_, g_prev_;
   bool have_previous_ = false;
-  double t0_ = 0.0;
-  long steps_ = 0;
   long evaluations_ = 0;
 };
 

@@ -35,6 +35,7 @@ class ModelBuilder {
  private:
   void RequireOpen() const;
   void RequireUniqueName(const std::string& kind, const std::string& name) const;
+  void RequireBody(const std::string& marker, BodyIndex body) const;
   double gravity_;
   bool finalized_ = false;
   std::vector<Body> bodies_;
