@@ -27,6 +27,8 @@ class Sensor:
     component: str = ""
 
     def __post_init__(self):
+        if self.name == "time":
+            raise ModelError("sensor 'time': field 'name' is reserved for the time coordinate: expected another name")
         if not _NAME.match(self.name):
             raise ModelError(
                 f"sensor {self.name!r}: field 'name' is invalid: expected a letter followed by letters, digits, "

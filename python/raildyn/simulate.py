@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,6 +18,7 @@ from raildyn.results import MemorySink, NetCDFSink
 from raildyn.sensors import Sensor
 
 ProgressCallback = Callable[[float, float, float], bool | None]
+MAX_CHUNK_SIZE = 1_000_000  # samples per chunk: bounds the buffer a run allocates
 
 
 class IntegratorSettings(BaseModel):
@@ -118,6 +118,8 @@ def simulate(
     becomes non-finite, after closing the file with ``status = "diverged"``.
     """
     settings = IntegratorSettings.parse(integrator)
+    if not (1 <= int(chunk_size) <= MAX_CHUNK_SIZE):
+        raise ModelError(f"simulate: field 'chunk_size' = {chunk_size!r} is invalid: expected 1 to {MAX_CHUNK_SIZE} samples")
     if not sensors:
         raise ModelError("simulate: field 'sensors' is empty: expected at least one sensor")
     state = initial_state if initial_state is not None else model.state()
@@ -178,5 +180,4 @@ def simulate(
         dataset = sink.dataset()
         out_path = None
     return Result(dataset=dataset, status=summary.status, statistics=statistics, wall_seconds=summary.wall_seconds,
-                  final_state=State.from_core(model, core_state), path=out_path,
-                  attributes=json.loads(json.dumps({k: v for k, v in final.items()})))
+                  final_state=State.from_core(model, core_state), path=out_path, attributes=final)

@@ -175,3 +175,10 @@ rd.simulate(m, 1e6, [sensors.coordinate("m0.z")], integrator={{"method": "zhai",
     ds = rd.open_results(path)
     assert ds.attrs["status"] == "interrupted"
     assert ds.sizes["time"] >= 100
+
+
+def test_chunk_size_and_reserved_names_are_bounded(oscillator):
+    with pytest.raises(rd.ModelError, match=r"chunk_size.*1 to 1000000"):
+        rd.simulate(oscillator, 0.1, _channels(), chunk_size=10**9)
+    with pytest.raises(rd.ModelError, match=r"'time'.*reserved"):
+        sensors.coordinate("mass.z", name="time")
