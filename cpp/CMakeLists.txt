@@ -5,6 +5,7 @@ add_library(raildyn_core STATIC
   src/model/evaluate.cpp
   src/model/jacobian.cpp
   src/body/body.cpp
+  src/body/structure.cpp
   src/force/force_element.cpp
   src/force/spring_damper.cpp
   src/force/series_spring_damper.cpp

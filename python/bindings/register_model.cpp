@@ -53,6 +53,9 @@ void RegisterModel(py::module_& m) {
   py::class_<MarkerIndex>(m, "MarkerIndex")
       .def_property_readonly("value", &MarkerIndex::value)
       .def("__repr__", [](MarkerIndex i) { return "MarkerIndex(" + std::to_string(i.value()) + ")"; });
+  py::class_<StructureIndex>(m, "StructureIndex")
+      .def_property_readonly("value", &StructureIndex::value)
+      .def("__repr__", [](StructureIndex i) { return "StructureIndex(" + std::to_string(i.value()) + ")"; });
   py::class_<ForceElementIndex>(m, "ForceElementIndex")
       .def_property_readonly("value", &ForceElementIndex::value)
       .def("__repr__", [](ForceElementIndex i) { return "ForceElementIndex(" + std::to_string(i.value()) + ")"; });
@@ -130,6 +133,20 @@ void RegisterModel(py::module_& m) {
           py::arg("frequencies") = Eigen::VectorXd(), py::arg("damping_ratios") = Eigen::VectorXd(),
           py::arg("mode_names") = std::vector<std::string>(),
           py::arg("nodes") = std::vector<std::tuple<std::string, Eigen::Vector3d, Eigen::MatrixXd>>())
+      .def(
+          "add_structure",
+          [](ModelBuilder& b, const std::string& name, const std::vector<std::string>& coordinate_names,
+             const Eigen::VectorXd& mass, const Structure::Sparse& stiffness, const Structure::Sparse& damping,
+             const std::vector<std::tuple<std::string, Eigen::Vector3d, std::array<int, 6>, std::array<double, 6>>>&
+                 nodes) {
+            std::vector<StructureNode> n;
+            for (const auto& [node_name, pos, coords, signs] : nodes) n.push_back({node_name, pos, coords, signs});
+            return b.AddStructure(Structure(name, coordinate_names, mass, stiffness, damping, std::move(n)));
+          },
+          py::arg("name"), py::arg("coordinate_names"), py::arg("mass"), py::arg("stiffness"), py::arg("damping"),
+          py::arg("nodes"))
+      .def("add_structure_node_marker", &ModelBuilder::AddStructureNodeMarker, py::arg("name"),
+           py::arg("structure"), py::arg("node"))
       .def("add_marker", &ModelBuilder::AddMarker, py::arg("name"), py::arg("body"), py::arg("offset"))
       .def("add_node_marker", &ModelBuilder::AddNodeMarker, py::arg("name"), py::arg("body"), py::arg("node"))
       .def("add_ground_marker", &ModelBuilder::AddGroundMarker, py::arg("name"), py::arg("position"))

@@ -5,8 +5,9 @@ from __future__ import annotations
 import collections.abc
 import numpy
 import numpy.typing
+import scipy.sparse
 import typing
-__all__: list[str] = ['BodyIndex', 'EquilibriumOptions', 'EquilibriumResult', 'ForceElementIndex', 'Integrator', 'IntegratorOptions', 'LinearizedSystem', 'MarkerIndex', 'Mode', 'Model', 'ModelBuilder', 'RunOptions', 'RunSummary', 'SensorSpec', 'Simulation', 'State', 'calc_modes', 'eigen_version', 'initialize_internal_states', 'linearize', 'make_integrator', 'solve_equilibrium', 'sundials_version']
+__all__: list[str] = ['BodyIndex', 'EquilibriumOptions', 'EquilibriumResult', 'ForceElementIndex', 'Integrator', 'IntegratorOptions', 'LinearizedSystem', 'MarkerIndex', 'Mode', 'Model', 'ModelBuilder', 'RunOptions', 'RunSummary', 'SensorSpec', 'Simulation', 'State', 'StructureIndex', 'calc_modes', 'eigen_version', 'initialize_internal_states', 'linearize', 'make_integrator', 'solve_equilibrium', 'sundials_version']
 class BodyIndex:
     def __repr__(self) -> str:
         ...
@@ -14,6 +15,12 @@ class BodyIndex:
     def value(self) -> int:
         ...
 class MarkerIndex:
+    def __repr__(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class StructureIndex:
     def __repr__(self) -> str:
         ...
     @property
@@ -122,6 +129,10 @@ class ModelBuilder:
     def add_series_spring_damper(self, name: str, marker_i: MarkerIndex, marker_j: MarkerIndex, axis: typing.SupportsInt | typing.SupportsIndex, stiffness: typing.SupportsFloat | typing.SupportsIndex, damping: typing.SupportsFloat | typing.SupportsIndex) -> ForceElementIndex:
         ...
     def add_spring_damper(self, name: str, marker_i: MarkerIndex, marker_j: MarkerIndex, stiffness: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], damping: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], rotational_stiffness: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], rotational_damping: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], preload: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> ForceElementIndex:
+        ...
+    def add_structure(self, name: str, coordinate_names: collections.abc.Sequence[str], mass: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], stiffness: scipy.sparse.csc_matrix, damping: scipy.sparse.csc_matrix, nodes: collections.abc.Sequence[tuple[str, typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], typing.Annotated[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], "FixedSize(6)"], typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(6)"]]]) -> StructureIndex:
+        ...
+    def add_structure_node_marker(self, name: str, structure: StructureIndex, node: str) -> MarkerIndex:
         ...
     def finalize(self) -> Model:
         ...

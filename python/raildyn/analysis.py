@@ -84,6 +84,15 @@ def frequency_response(system: LinearSystem, frequencies: Sequence[float], force
     if force.shape != (n,):
         raise ModelError(f"frequency_response: field 'force' has shape {force.shape}: expected ({n},)")
     out = np.empty((len(frequencies), n), dtype=complex)
+    if n > 100:  # banded structures (rails): sparse LU per frequency
+        import scipy.sparse as sp
+        from scipy.sparse.linalg import splu
+
+        m, c, k = (sp.csc_matrix(a) for a in (system.M, system.C, system.K))
+        for i, f in enumerate(frequencies):
+            w = 2.0 * np.pi * f
+            out[i] = splu((k - w * w * m + 1j * w * c).tocsc()).solve(force)
+        return out
     for i, f in enumerate(frequencies):
         w = 2.0 * np.pi * f
         out[i] = np.linalg.solve(system.K - w * w * system.M + 1j * w * system.C, force)

@@ -50,6 +50,17 @@ class ModalBodySpec:
 
 
 @dataclass(frozen=True)
+class StructureNodeSpec:
+    """A node of a structure: its position [m] and, per motion (x, y, z, roll, pitch, yaw), the
+    structure coordinate it is (-1: none) and the sign (a rail's psi = dw/dx is pitch -psi)."""
+
+    name: str
+    position: Sequence[float]
+    coordinates: Sequence[int] = (-1, -1, -1, -1, -1, -1)
+    signs: Sequence[float] = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)
+
+
+@dataclass(frozen=True)
 class ForceElementInfo:
     name: str
     kind: str
@@ -75,6 +86,7 @@ class ModelBuilder:
         self._core = _core.ModelBuilder(float(gravity))
         self._bodies: dict[str, _core.BodyIndex] = {}
         self._markers: dict[str, _core.MarkerIndex] = {}
+        self._structures: dict[str, _core.StructureIndex] = {}
         self._finalized = False
 
     # bodies -----------------------------------------------------------------------------------
@@ -129,6 +141,31 @@ class ModelBuilder:
             name, float(mass), inertia_array, dof_list, _vector(position, 3, f"{name}.position"), **kwargs
         )
         self._bodies[name] = index
+        return name
+
+    def add_structure(self, name: str, coordinate_names: Sequence[str], mass: np.ndarray, stiffness, damping,
+                      nodes: Sequence[StructureNodeSpec]) -> str:
+        """A linear finite-element structure (see ``raildyn.track`` for rails): lumped masses per
+        coordinate [kg or kg m^2], sparse symmetric stiffness and damping (scipy.sparse), and nodes
+        that map motions (x, y, z, roll, pitch, yaw) to coordinates for markers."""
+        import scipy.sparse as sp
+
+        n = len(coordinate_names)
+        self._structures[name] = self._core.add_structure(
+            name, list(coordinate_names), _vector(mass, n, f"{name}.mass"),
+            sp.csc_matrix(stiffness, dtype=float), sp.csc_matrix(damping, dtype=float),
+            [(nd.name, _vector(nd.position, 3, f"{name}.nodes.{nd.name}.position"), list(nd.coordinates),
+              list(nd.signs)) for nd in nodes])
+        return name
+
+    def add_structure_node_marker(self, name: str, structure: str, node: str) -> str:
+        """A point at node `node` of structure `structure`."""
+        try:
+            index = self._structures[structure]
+        except KeyError:
+            raise ModelError(f"marker '{name}': field 'structure' = {structure!r} is unknown: expected one of "
+                             f"{sorted(self._structures)}") from None
+        self._markers[name] = self._core.add_structure_node_marker(name, index, node)
         return name
 
     # markers ----------------------------------------------------------------------------------

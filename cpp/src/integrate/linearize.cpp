@@ -61,6 +61,15 @@ std::vector<Mode> CalcModes(const Model& model, const State& state) {
       share[model.bodies()[b].name()] += e;
       total += e;
     }
+    for (size_t s = 0; s < model.structures().size(); ++s) {
+      const Structure& st = model.structures()[s];
+      const int off = model.structure_offset(StructureIndex(static_cast<int>(s)));
+      const Eigen::VectorXcd phi = mode.kind == "rigid-body" ? Eigen::VectorXcd(v.segment(off, st.num_dofs()))
+                                                              : Eigen::VectorXcd(v.segment(n + off, st.num_dofs()));
+      const double e = (phi.cwiseAbs2().cwiseProduct(st.mass())).sum();
+      share[st.name()] += e;
+      total += e;
+    }
     if (total <= 1e-14 * std::max(1.0, v.squaredNorm())) {
       share.clear();
       total = 0.0;

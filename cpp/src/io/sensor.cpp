@@ -19,6 +19,15 @@ const std::array<const char*, 6> kMotion = {"x", "y", "z", "roll", "pitch", "yaw
 
 std::string CoordinateUnit(const Model& model, int i, const std::string& base) {
   // base: "" (displacement), "/s", "/s^2"
+  for (size_t s = 0; s < model.structures().size(); ++s) {
+    const Structure& st = model.structures()[s];
+    const int local = i - model.structure_offset(StructureIndex(static_cast<int>(s)));
+    if (local < 0 || local >= st.num_dofs()) continue;
+    for (const StructureNode& node : st.nodes())
+      for (int c = 0; c < 6; ++c)
+        if (node.coordinates[static_cast<size_t>(c)] == local) return (c < 3 ? "m" : "rad") + base;
+    return base.empty() ? "1" : "1" + base;
+  }
   const std::string& name = model.coordinate_names()[static_cast<size_t>(i)];
   const std::string dof = name.substr(name.rfind('.') + 1);
   const int idx = static_cast<int>(std::find(kMotion.begin(), kMotion.end(), dof) - kMotion.begin());

@@ -71,6 +71,14 @@ void CalcBodyForces(const Model& model, const State& state, Workspace& ws) {
         -mc.stiffness.cwiseProduct(state.q.segment(mc.offset, n)) -
         mc.damping.cwiseProduct(state.v.segment(mc.offset, n));
   }
+  const auto& structures = model.structures();
+  for (size_t s = 0; s < structures.size(); ++s) {
+    const int off = model.structure_offset(StructureIndex(static_cast<int>(s)));
+    const int n = structures[s].num_dofs();
+    auto f = ws.f_bodies.segment(off, n);
+    f.noalias() -= structures[s].stiffness() * state.q.segment(off, n);
+    f.noalias() -= structures[s].damping() * state.v.segment(off, n);
+  }
 }
 
 void CalcGeneralizedForces(const Model& model, const State& state, Workspace& ws) {
@@ -93,7 +101,10 @@ void CalcAccelerations(const Model& model, Workspace& ws) {
   const auto& blocks = model.mass_blocks();
   for (size_t b = 0; b < blocks.size(); ++b) {
     const MassBlock& blk = blocks[b];
-    if (blk.size == 1) {
+    if (blk.diagonal) {
+      ws.accelerations.segment(blk.offset, blk.size) =
+          model.InverseMassDiagonal(static_cast<int>(b)).cwiseProduct(ws.f_total.segment(blk.offset, blk.size));
+    } else if (blk.size == 1) {
       ws.accelerations[blk.offset] = model.InverseMassBlock(static_cast<int>(b))(0, 0) * ws.f_total[blk.offset];
     } else {
       ws.accelerations.segment(blk.offset, blk.size).noalias() =
@@ -145,6 +156,11 @@ double CalcKineticEnergy(const Model& model, const State& state) {
     const auto v = state.v.segment(off, n);
     t += 0.5 * v.dot(bodies[b].MassMatrix() * v);
   }
+  for (size_t s = 0; s < model.structures().size(); ++s) {
+    const Structure& st = model.structures()[s];
+    const auto v = state.v.segment(model.structure_offset(StructureIndex(static_cast<int>(s))), st.num_dofs());
+    t += 0.5 * v.dot(st.mass().cwiseProduct(v));
+  }
   return t;
 }
 
@@ -154,6 +170,11 @@ double CalcPotentialEnergy(const Model& model, const State& state, Workspace& ws
   for (const ModalCoordinates& mc : model.modal_coordinates()) {
     const int n = static_cast<int>(mc.stiffness.size());
     v += 0.5 * mc.stiffness.dot(state.q.segment(mc.offset, n).cwiseAbs2());
+  }
+  for (size_t s = 0; s < model.structures().size(); ++s) {
+    const Structure& st = model.structures()[s];
+    const auto q = state.q.segment(model.structure_offset(StructureIndex(static_cast<int>(s))), st.num_dofs());
+    v += 0.5 * q.dot(st.stiffness() * q);
   }
   for (size_t e = 0; e < model.force_elements().size(); ++e) {
     const ForceElementIndex index(static_cast<int>(e));
@@ -168,6 +189,11 @@ double CalcNonConservativePower(const Model& model, const State& state, Workspac
   for (const ModalCoordinates& mc : model.modal_coordinates()) {
     const int n = static_cast<int>(mc.stiffness.size());
     p -= mc.damping.dot(state.v.segment(mc.offset, n).cwiseAbs2());
+  }
+  for (size_t s = 0; s < model.structures().size(); ++s) {
+    const Structure& st = model.structures()[s];
+    const auto v = state.v.segment(model.structure_offset(StructureIndex(static_cast<int>(s))), st.num_dofs());
+    p -= v.dot(st.damping() * v);
   }
   for (size_t e = 0; e < model.force_elements().size(); ++e) {
     const ForceElementIndex index(static_cast<int>(e));

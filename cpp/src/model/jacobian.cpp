@@ -113,6 +113,14 @@ SystemJacobian CalcSystemJacobian(const Model& model, const State& state, Worksp
       tk.emplace_back(mc.offset + i, mc.offset + i, mc.stiffness[i]);
       tc.emplace_back(mc.offset + i, mc.offset + i, mc.damping[i]);
     }
+  for (size_t s = 0; s < model.structures().size(); ++s) {
+    const Structure& st = model.structures()[s];
+    const int off = model.structure_offset(StructureIndex(static_cast<int>(s)));
+    for (const auto& [source, target] : {std::pair{&st.stiffness(), &tk}, std::pair{&st.damping(), &tc}})
+      for (int c = 0; c < source->outerSize(); ++c)
+        for (Structure::Sparse::InnerIterator it(*source, c); it; ++it)
+          target->emplace_back(off + it.row(), off + it.col(), it.value());
+  }
   SystemJacobian jac;
   jac.K = FromTriplets(n, n, tk);
   jac.C = FromTriplets(n, n, tc);
@@ -127,7 +135,12 @@ SparseMatrix InverseMassMatrix(const Model& model) {
   Triplets t;
   for (size_t b = 0; b < model.mass_blocks().size(); ++b) {
     const MassBlock& blk = model.mass_blocks()[b];
-    AddBlock(t, blk.offset, blk.offset, MatrixX(model.InverseMassBlock(static_cast<int>(b))));
+    if (blk.diagonal) {
+      const auto d = model.InverseMassDiagonal(static_cast<int>(b));
+      for (int i = 0; i < blk.size; ++i) t.emplace_back(blk.offset + i, blk.offset + i, d[i]);
+    } else {
+      AddBlock(t, blk.offset, blk.offset, MatrixX(model.InverseMassBlock(static_cast<int>(b))));
+    }
   }
   const int n = model.num_coordinates();
   return FromTriplets(n, n, t);

@@ -58,6 +58,14 @@ BodyIndex Model::FindBody(const std::string& name) const {
   }));
 }
 
+StructureIndex Model::FindStructure(const std::string& name) const {
+  return StructureIndex(FindByName(structure_by_name_, "structure", name, [&] {
+    std::vector<std::string> all;
+    for (const Structure& s : structures_) all.push_back(s.name());
+    return all;
+  }));
+}
+
 MarkerIndex Model::FindMarker(const std::string& name) const {
   return MarkerIndex(FindByName(marker_by_name_, "marker", name, [&] { return Names(markers_); }));
 }
@@ -85,7 +93,12 @@ Eigen::Map<const MatrixX> Model::MarkerJacobian(MarkerIndex index) const {
 
 Eigen::Map<const MatrixX> Model::InverseMassBlock(int block) const {
   const MassBlock& b = mass_blocks_.at(static_cast<size_t>(block));
-  return Eigen::Map<const MatrixX>(inverse_mass_pool_.data() + b.inverse_offset, b.size, b.size);
+  return Eigen::Map<const MatrixX>(inverse_mass_pool_.data() + b.inverse_offset, b.size, b.diagonal ? 1 : b.size);
+}
+
+Eigen::Map<const VectorX> Model::InverseMassDiagonal(int block) const {
+  const MassBlock& b = mass_blocks_.at(static_cast<size_t>(block));
+  return Eigen::Map<const VectorX>(inverse_mass_pool_.data() + b.inverse_offset, b.size);
 }
 
 MatrixX Model::MassMatrix() const {
@@ -93,6 +106,10 @@ MatrixX Model::MassMatrix() const {
   for (size_t b = 0; b < bodies_.size(); ++b) {
     const int n = bodies_[b].num_dofs();
     m.block(body_offsets_[b], body_offsets_[b], n, n) = bodies_[b].MassMatrix();
+  }
+  for (size_t s = 0; s < structures_.size(); ++s) {
+    const int n = structures_[s].num_dofs();
+    m.block(structure_offsets_[s], structure_offsets_[s], n, n) = structures_[s].mass().asDiagonal();
   }
   return m;
 }
@@ -144,6 +161,17 @@ void Model::CheckFinite(const State& state) const {
     std::string detail;
     for (int i = off; i < off + n; ++i) detail += (i > off ? "; " : "") + describe(i);
     throw DivergenceError(state.time, bodies_[b].name(), "non-finite state: " + detail);
+  }
+  for (size_t k = 0; k < structures_.size(); ++k) {
+    const int off = structure_offsets_[k], n = structures_[k].num_dofs();
+    if (state.q.segment(off, n).allFinite() && state.v.segment(off, n).allFinite()) continue;
+    std::string detail;
+    int shown = 0;
+    for (int i = off; i < off + n && shown < 6; ++i)
+      if (!std::isfinite(state.q[i]) || !std::isfinite(state.v[i])) {
+        detail += (shown++ ? "; " : "") + describe(i);
+      }
+    throw DivergenceError(state.time, structures_[k].name(), "non-finite state: " + detail);
   }
   for (size_t e = 0; e < elements_.size(); ++e) {
     const int off = element_state_offsets_[e], n = elements_[e]->num_internal_states();

@@ -40,6 +40,33 @@ BodyIndex ModelBuilder::AddBody(Body body) {
   return BodyIndex(static_cast<int>(bodies_.size()) - 1);
 }
 
+StructureIndex ModelBuilder::AddStructure(Structure structure) {
+  RequireOpen();
+  RequireUniqueName("structure", structure.name());
+  kind_by_name_.emplace(structure.name(), "structure");
+  structures_.push_back(std::move(structure));
+  return StructureIndex(static_cast<int>(structures_.size()) - 1);
+}
+
+MarkerIndex ModelBuilder::AddStructureNodeMarker(const std::string& name, StructureIndex structure,
+                                                 const std::string& node) {
+  RequireOpen();
+  RequireUniqueName("marker", name);
+  if (!structure.is_valid() || structure.value() >= static_cast<int>(structures_.size()))
+    throw ModelError(InvalidField("marker", name, "structure", std::to_string(structure.value()),
+                                  "the index of a structure of this builder"));
+  const Structure& s = structures_[static_cast<size_t>(structure.value())];
+  Marker m;
+  m.name = name;
+  m.structure = structure;
+  m.structure_node = s.FindNode(node);
+  m.position = s.nodes()[static_cast<size_t>(m.structure_node)].position;
+  m.offset = m.position;
+  kind_by_name_.emplace(name, "marker");
+  markers_.push_back(m);
+  return MarkerIndex(num_markers() - 1);
+}
+
 MarkerIndex ModelBuilder::AddMarker(const std::string& name, BodyIndex body, const Vector3& offset) {
   RequireOpen();
   RequireUniqueName("marker", name);
@@ -104,12 +131,14 @@ ForceElementIndex ModelBuilder::AddForceElement(std::shared_ptr<const ForceEleme
 
 std::shared_ptr<const Model> ModelBuilder::Finalize() {
   RequireOpen();
-  if (bodies_.empty()) throw ModelError("model: no bodies: expected at least one body");
+  if (bodies_.empty() && structures_.empty())
+    throw ModelError("model: no bodies: expected at least one body or structure");
   finalized_ = true;
   std::shared_ptr<Model> model(new Model());
   Model& m = *model;
   m.gravity_ = gravity_;
   m.bodies_ = std::move(bodies_);
+  m.structures_ = std::move(structures_);
   m.markers_ = std::move(markers_);
   m.elements_ = std::move(elements_);
 
@@ -126,6 +155,20 @@ std::shared_ptr<const Model> ModelBuilder::Finalize() {
       m.coordinate_owner_.push_back(body.name());
     }
     offset += body.num_dofs();
+  }
+  for (size_t s = 0; s < m.structures_.size(); ++s) {
+    const Structure& st = m.structures_[s];
+    m.structure_by_name_[st.name()] = static_cast<int>(s);
+    m.structure_offsets_.push_back(offset);
+    for (const std::string& c : st.coordinate_names()) {
+      const std::string full = st.name() + "." + c;
+      if (!m.coordinate_by_name_.emplace(full, static_cast<int>(m.coordinate_names_.size())).second)
+        throw ModelError(InvalidField("structure", st.name(), "coordinate_names", "'" + c + "'",
+                                      "unique coordinate names"));
+      m.coordinate_names_.push_back(full);
+      m.coordinate_owner_.push_back(st.name());
+    }
+    offset += st.num_dofs();
   }
   m.num_coordinates_ = offset;
 
@@ -159,11 +202,32 @@ std::shared_ptr<const Model> ModelBuilder::Finalize() {
     }
   }
 
+  for (size_t s = 0; s < m.structures_.size(); ++s) {
+    const Structure& st = m.structures_[s];
+    MassBlock block;
+    block.offset = m.structure_offsets_[s];
+    block.size = st.num_dofs();
+    block.inverse_offset = static_cast<int>(m.inverse_mass_pool_.size());
+    block.diagonal = true;
+    for (int i = 0; i < st.num_dofs(); ++i) m.inverse_mass_pool_.push_back(1.0 / st.mass()[i]);
+    m.mass_blocks_.push_back(block);
+    m.gravity_force_.segment(block.offset, block.size) = st.GravityForce(gravity_);
+  }
+
   // Markers: constant Jacobians.
   for (size_t i = 0; i < m.markers_.size(); ++i) {
     Marker& mk = m.markers_[i];
     m.marker_by_name_[mk.name] = static_cast<int>(i);
     mk.jacobian_offset = static_cast<int>(m.jacobian_pool_.size());
+    if (mk.structure.is_valid()) {
+      const Structure& st = m.structures_[static_cast<size_t>(mk.structure.value())];
+      const auto [first, count] = st.NodeRange(mk.structure_node);
+      mk.dof_offset = m.structure_offsets_[static_cast<size_t>(mk.structure.value())] + first;
+      mk.num_dofs = count;
+      const MatrixX j = st.NodeJacobian(mk.structure_node);
+      m.jacobian_pool_.insert(m.jacobian_pool_.end(), j.data(), j.data() + j.size());
+      continue;
+    }
     if (!mk.body.is_valid()) {
       mk.num_dofs = 0;
       continue;

@@ -8,7 +8,7 @@ import math
 from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass
 
-AREAS = ("engine",)
+AREAS = ("engine", "track")
 
 
 @dataclass(frozen=True)
@@ -73,7 +73,7 @@ def case(id: str, area: str, title: str):
 
 
 def _load() -> None:
-    from raildyn.verification import engine  # noqa: F401  (registers its cases)
+    from raildyn.verification import engine, track  # noqa: F401  (register their cases)
 
 
 def cases(areas: Iterable[str] | None = None) -> list[Case]:

@@ -22,5 +22,6 @@ class TypedIndex {
 using BodyIndex = TypedIndex<struct BodyTag>;
 using MarkerIndex = TypedIndex<struct MarkerTag>;
 using ForceElementIndex = TypedIndex<struct ForceElementTag>;
+using StructureIndex = TypedIndex<struct StructureTag>;
 
 }  // namespace raildyn

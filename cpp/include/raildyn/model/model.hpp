@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "raildyn/body/body.hpp"
+#include "raildyn/body/structure.hpp"
 #include "raildyn/force/force_element.hpp"
 #include "raildyn/model/handles.hpp"
 #include "raildyn/model/state.hpp"
@@ -17,16 +18,19 @@
 namespace raildyn {
 
 /// A point the force elements act on: fixed to a body (at an offset from its centre of gravity,
-/// or at a modal interface node) or to the ground (the track-following reference frame).
+/// or at a modal interface node), to a node of a structure, or to the ground (the
+/// track-following reference frame).
 struct Marker {
   std::string name;
-  BodyIndex body;        // invalid for a ground marker
+  BodyIndex body;        // invalid for a ground or structure marker
   int node = -1;         // interface node of a modal body, or -1
+  StructureIndex structure;  // valid for a structure-node marker
+  int structure_node = -1;
   Vector3 offset = Vector3::Zero();  // from the centre of gravity (body markers) [m]
   Vector3 position = Vector3::Zero(); // reference position in the track frame [m]
   // Set by Finalize():
-  int dof_offset = 0;      // first coordinate of the body
-  int num_dofs = 0;        // coordinates of the body (0 for ground)
+  int dof_offset = 0;      // first coordinate the marker moves with (its body's, or its node's)
+  int num_dofs = 0;        // coordinates it moves with (0 for ground)
   int jacobian_offset = 0; // into Model's Jacobian pool: 6 x num_dofs, column-major
 };
 
@@ -34,7 +38,8 @@ struct Marker {
 struct MassBlock {
   int offset = 0;
   int size = 0;
-  int inverse_offset = 0;  // into Model's inverse-mass pool: size x size, column-major
+  int inverse_offset = 0;  // into Model's inverse-mass pool: size x size column-major, or size
+  bool diagonal = false;   // a lumped structure: the pool holds the inverse diagonal
 };
 
 /// The elastic coordinates of one modal body: eta'' = -omega^2 eta - 2 zeta omega eta' + ...
@@ -59,6 +64,11 @@ class Model {
     return elements_;
   }
   const Body& body(BodyIndex index) const { return bodies_.at(index.value()); }
+  const std::vector<Structure>& structures() const { return structures_; }
+  const Structure& structure(StructureIndex index) const { return structures_.at(index.value()); }
+  StructureIndex FindStructure(const std::string& name) const;
+  /// Offset of a structure's first coordinate in q and v (structures follow the bodies).
+  int structure_offset(StructureIndex index) const { return structure_offsets_.at(index.value()); }
   const Marker& marker(MarkerIndex index) const { return markers_.at(index.value()); }
   const ForceElement& force_element(ForceElementIndex index) const {
     return *elements_.at(index.value());
@@ -96,7 +106,9 @@ class Model {
   /// 6 x num_dofs Jacobian of a marker (motion of the marker per body coordinate).
   Eigen::Map<const MatrixX> MarkerJacobian(MarkerIndex index) const;
   const std::vector<MassBlock>& mass_blocks() const { return mass_blocks_; }
+  /// Inverse of a dense block (size x size). Not for diagonal blocks: see InverseMassDiagonal.
   Eigen::Map<const MatrixX> InverseMassBlock(int block) const;
+  Eigen::Map<const VectorX> InverseMassDiagonal(int block) const;
   /// The full mass matrix (dense; for linearisation and tests).
   MatrixX MassMatrix() const;
   /// Generalised gravity force (constant in the small-displacement formulation).
@@ -115,6 +127,9 @@ class Model {
 
   double gravity_ = 9.81;
   std::vector<Body> bodies_;
+  std::vector<Structure> structures_;
+  std::vector<int> structure_offsets_;
+  std::unordered_map<std::string, int> structure_by_name_;
   std::vector<Marker> markers_;
   std::vector<std::shared_ptr<const ForceElement>> elements_;
   std::unordered_map<std::string, int> body_by_name_, marker_by_name_, element_by_name_;

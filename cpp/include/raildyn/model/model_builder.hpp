@@ -17,6 +17,9 @@ class ModelBuilder {
   explicit ModelBuilder(double gravity = 9.81);
 
   BodyIndex AddBody(Body body);
+  StructureIndex AddStructure(Structure structure);
+  /// A marker at a node of a structure (a rail node, a slab node).
+  MarkerIndex AddStructureNodeMarker(const std::string& name, StructureIndex structure, const std::string& node);
   /// A marker rigidly attached to a body, `offset` from its centre of gravity [m].
   MarkerIndex AddMarker(const std::string& name, BodyIndex body, const Vector3& offset);
   /// A marker at an interface node of a modal body.
@@ -39,6 +42,7 @@ class ModelBuilder {
   double gravity_;
   bool finalized_ = false;
   std::vector<Body> bodies_;
+  std::vector<Structure> structures_;
   std::vector<Marker> markers_;
   std::vector<std::shared_ptr<const ForceElement>> elements_;
   std::unordered_map<std::string, std::string> kind_by_name_;  // every name used, and its kind

@@ -1,0 +1,204 @@
+"""Flexible track, first slice: the vertical Timoshenko rail on discrete fasteners over a rigid
+base, as a structure component of the engine (equations and references in docs/track.md).
+
+    from raildyn import ModelBuilder, track
+    b = ModelBuilder()
+    rail = track.add_rail(b, "rail", track.rail_section("UIC60"), spans=40, spacing=0.65)
+    track.add_fasteners(b, rail, track.FastenerParameters(stiffness=60e6, damping=50e3))
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import resources
+
+import numpy as np
+import scipy.sparse as sp
+import yaml
+
+from raildyn.errors import ModelError
+from raildyn.model import ModelBuilder, StructureNodeSpec
+
+
+@dataclass(frozen=True)
+class RailSection:
+    """Section data of a rail [SI]."""
+
+    name: str
+    area: float
+    second_moment_y: float
+    second_moment_z: float
+    youngs_modulus: float
+    shear_modulus: float
+    density: float
+    shear_coefficient: float
+    source: str = ""
+
+    @property
+    def mass_per_length(self) -> float:
+        return self.density * self.area
+
+    @property
+    def bending_stiffness(self) -> float:
+        return self.youngs_modulus * self.second_moment_y
+
+    @property
+    def shear_stiffness(self) -> float:
+        return self.shear_coefficient * self.shear_modulus * self.area
+
+
+def rail_section(name: str) -> RailSection:
+    """A built-in rail section (``UIC60``, ``CHN60``) from ``library/rails.yaml``."""
+    data = yaml.safe_load(resources.files("raildyn.library").joinpath("rails.yaml").read_text())
+    if name not in data:
+        raise ModelError(f"rail section {name!r} is unknown: expected one of {sorted(data)}")
+    entry = dict(data[name])
+    source = str(entry.pop("source", ""))
+    fields = {f for f in RailSection.__dataclass_fields__ if f not in ("name", "source")}
+    if set(entry) != fields:
+        raise ModelError(f"rail section {name!r}: fields {sorted(entry)} in rails.yaml: expected {sorted(fields)}")
+    values = {}
+    for key, value in entry.items():
+        try:
+            values[key] = float(value)  # YAML 1.1 reads 7.69e-3 as a number but 769e-5 as text
+        except (TypeError, ValueError):
+            raise ModelError(f"rail section {name!r}: field {key!r} = {value!r} is invalid: expected a number") from None
+        if not (np.isfinite(values[key]) and values[key] > 0):
+            raise ModelError(f"rail section {name!r}: field {key!r} = {value!r} is invalid: expected a value > 0")
+    return RailSection(name=name, source=source, **values)
+
+
+@dataclass(frozen=True)
+class FastenerParameters:
+    """Vertical rail pad and fastener stiffness [N/m] and damping [N s/m] per support."""
+
+    stiffness: float = 60e6
+    damping: float = 50e3
+
+
+def timoshenko_element(section: RailSection, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Stiffness (4x4, on w1, psi1, w2, psi2) of the exact two-node Timoshenko element
+    (interdependent interpolation, locking-free), and the lumped nodal masses (w, psi) of one node's
+    half element: rho A l / 2 and rho I l / 2."""
+    ei, ks, l = section.bending_stiffness, section.shear_stiffness, float(length)
+    phi = 12.0 * ei / (ks * l * l)
+    k = ei / ((1 + phi) * l**3) * np.array([
+        [12, 6 * l, -12, 6 * l],
+        [6 * l, (4 + phi) * l * l, -6 * l, (2 - phi) * l * l],
+        [-12, -6 * l, 12, -6 * l],
+        [6 * l, (2 - phi) * l * l, -6 * l, (4 + phi) * l * l],
+    ])
+    half = np.array([section.mass_per_length * l / 2, section.density * section.second_moment_y * l / 2])
+    return k, half
+
+
+@dataclass(frozen=True)
+class Rail:
+    """A rail built by :func:`add_rail`: its structure name, node positions and support nodes."""
+
+    name: str
+    section: RailSection
+    x: np.ndarray            #: node positions along the track [m]
+    support_nodes: tuple[int, ...]
+    spacing: float
+    elements_per_span: int
+
+    def node(self, i: int) -> str:
+        return f"n{i}"
+
+    def nearest_node(self, x: float) -> int:
+        return int(np.argmin(np.abs(self.x - x)))
+
+
+def add_rail(builder: ModelBuilder, name: str, section: RailSection, spans: int, spacing: float,
+             elements_per_span: int = 8, x0: float | None = None, y: float = 0.0,
+             damping_ratio_of_stiffness: float = 0.0) -> Rail:
+    """Adds a vertical Timoshenko rail of `spans` fastener spacings (support at every
+    `elements_per_span`-th node, the ends over supports) centred on x = 0 (or starting at `x0`).
+    Coordinates ``w[i]`` (z, down) and ``psi[i]`` (section rotation, = dw/dx; the marker pitch is
+    -psi); nodes ``n{i}``. `damping_ratio_of_stiffness` adds stiffness-proportional damping
+    C = beta K (beta in s)."""
+    if spans < 1 or elements_per_span < 1:
+        raise ModelError(f"rail '{name}': fields 'spans' = {spans}, 'elements_per_span' = {elements_per_span}: "
+                         "expected at least 1 each")
+    if not (np.isfinite(spacing) and spacing > 0):
+        raise ModelError(f"rail '{name}': field 'spacing' = {spacing!r} is invalid: expected a spacing > 0 m")
+    n_el = spans * elements_per_span
+    if n_el > 200_000:
+        raise ModelError(f"rail '{name}': {n_el} elements is too many: expected at most 200000 "
+                         "(use fewer spans; the travelling window keeps the length short)")
+    l = spacing / elements_per_span
+    start = -spans * spacing / 2 if x0 is None else float(x0)
+    x = start + l * np.arange(n_el + 1)
+    ke, half = timoshenko_element(section, l)
+    nd = 2 * (n_el + 1)
+    rows, cols, vals = [], [], []
+    for e in range(n_el):
+        idx = np.array([2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3])
+        rows.append(np.repeat(idx, 4))
+        cols.append(np.tile(idx, 4))
+        vals.append(ke.ravel())
+    stiffness = sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(nd, nd))
+    mass = np.zeros(nd)
+    mass[0::2] = 2 * half[0]
+    mass[1::2] = 2 * half[1]
+    mass[[0, 1]] = half
+    mass[[-2, -1]] = half
+    names = [f"{kind}[{i}]" for i in range(n_el + 1) for kind in ("w", "psi")]
+    nodes = [StructureNodeSpec(f"n{i}", (float(x[i]), y, 0.0), coordinates=(-1, -1, 2 * i, -1, 2 * i + 1, -1),
+                               signs=(1, 1, 1, 1, -1, 1)) for i in range(n_el + 1)]
+    builder.add_structure(name, names, mass, stiffness, damping_ratio_of_stiffness * stiffness, nodes)
+    return Rail(name, section, x, tuple(range(0, n_el + 1, elements_per_span)), spacing, elements_per_span)
+
+
+def add_fasteners(builder: ModelBuilder, rail: Rail, fastener: FastenerParameters) -> list[str]:
+    """Discrete vertical fasteners from every support node of `rail` to a rigid base; element
+    names ``{rail}_fastener{k}`` (output fz = force on the base, positive downward)."""
+    names = []
+    for k, i in enumerate(rail.support_nodes):
+        base = builder.add_ground_marker(f"{rail.name}_base{k}", (float(rail.x[i]), 0.0, 0.0))
+        node = builder.add_structure_node_marker(f"{rail.name}_support{k}", rail.name, rail.node(i))
+        names.append(builder.add_spring_damper(f"{rail.name}_fastener{k}", base, node,
+                                               stiffness=(0.0, 0.0, fastener.stiffness),
+                                               damping=(0.0, 0.0, fastener.damping)))
+    return names
+
+
+def beam_on_elastic_foundation(section: RailSection, foundation_modulus: float, load: float, x: np.ndarray):
+    """Closed form (Hetenyi 1946) for an Euler-Bernoulli beam on a continuous Winkler foundation
+    of modulus k [N/m^2] under a point load P at x = 0: deflection and bending moment."""
+    beta = (foundation_modulus / (4 * section.bending_stiffness)) ** 0.25
+    ax = beta * np.abs(x)
+    w = load * beta / (2 * foundation_modulus) * np.exp(-ax) * (np.cos(ax) + np.sin(ax))
+    m = load / (4 * beta) * np.exp(-ax) * (np.cos(ax) - np.sin(ax))
+    return w, m
+
+
+def pinned_pinned_frequency(section: RailSection, span: float) -> float:
+    """Lower root of the Timoshenko dispersion relation at wavenumber pi / span [Hz]."""
+    k = np.pi / span
+    ra, ri = section.mass_per_length, section.density * section.second_moment_y
+    ks, ei = section.shear_stiffness, section.bending_stiffness
+    roots = np.roots([ra * ri, -(ra * (ei * k * k + ks) + ri * ks * k * k), ks * k * k * (ei * k * k + ks) - (ks * k) ** 2])
+    return float(np.sqrt(np.min(roots.real)) / (2 * np.pi))
+
+
+def timoshenko_foundation_deflection(section: RailSection, foundation_modulus: float, load: float) -> float:
+    """Deflection under a point load P of a Timoshenko beam on a continuous Winkler foundation,
+    from the exact Fourier integral of EI w'''' - (EI k / kGA) w'' + k w = P delta - (EI / kGA) P delta'':
+    w(0) = (P / pi) int_0^inf (1 + EI s^2 / kGA) / (EI s^4 + EI k s^2 / kGA + k) ds."""
+    from scipy.integrate import quad
+
+    ei, ks, k = section.bending_stiffness, section.shear_stiffness, foundation_modulus
+    value, _ = quad(lambda s: (1 + ei * s * s / ks) / (ei * s**4 + ei * k * s * s / ks + k), 0.0, np.inf, limit=200)
+    return load / np.pi * value
+
+
+def element_end_moment(section: RailSection, length: float, q_element: np.ndarray) -> float:
+    """Sagging bending moment M = -EI psi' at the right end of an element with nodal values
+    (w1, psi1, w2, psi2); psi' from the interdependent interpolation (exact for no load inside)."""
+    l = float(length)
+    phi = 12.0 * section.bending_stiffness / (section.shear_stiffness * l * l)
+    dpsi = np.array([6 / ((1 + phi) * l * l), (2 - phi) / ((1 + phi) * l), -6 / ((1 + phi) * l * l),
+                     (4 + phi) / ((1 + phi) * l)])
+    return float(-section.bending_stiffness * dpsi @ np.asarray(q_element, dtype=float))

@@ -1,0 +1,120 @@
+"""Verification of the flexible track (area ``track``): the Timoshenko rail on discrete
+fasteners against the beam on elastic foundation, the static fastener force from self-weight and
+the pinned-pinned resonance (docs/track.md)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+import raildyn as rd
+from raildyn import analysis, sensors, track
+from raildyn.verification import Check, case
+
+AREA = "track"
+UIC60 = "UIC60"
+LOAD = 1.0e5  # N
+
+
+def _loaded_rail(section, spacing, elements_per_span, fastener_stiffness, over_support=True, length=24.0):
+    """Rail on fasteners with a static point load at its centre (over a support or mid-span):
+    returns the equilibrium state, the rail and the loaded node."""
+    b = rd.ModelBuilder(gravity=0.0)
+    spans = int(round(length / spacing))
+    rail = track.add_rail(b, "rail", section, spans=spans, spacing=spacing, elements_per_span=elements_per_span)
+    track.add_fasteners(b, rail, track.FastenerParameters(fastener_stiffness, 0.0))
+    node = rail.support_nodes[len(rail.support_nodes) // 2] + (0 if over_support else elements_per_span // 2)
+    b.add_structure_node_marker("load_point", "rail", rail.node(node))
+    b.add_harmonic_force("load", "load_point", amplitude=(0, 0, 0), frequency=0.0, constant=(0, 0, LOAD))
+    return rd.equilibrium(b.finalize()), rail, node
+
+
+@case("track.boef", AREA, "rail on fasteners under a static point load")
+def beam_on_elastic_foundation() -> list[Check]:
+    uic60 = track.rail_section(UIC60)
+    spacing, kp = 0.65, 60e6
+    modulus = kp / spacing  # foundation modulus of the fasteners, N/m^2
+    w_ref, m_ref = track.beam_on_elastic_foundation(uic60, modulus, LOAD, np.array([0.0]))
+    out = []
+    # Euler-Bernoulli limit (shear made rigid), supports 8 times denser with the same modulus:
+    # the continuous foundation of the closed form.
+    eb = dataclasses.replace(uic60, shear_coefficient=1e6)
+    dense = spacing / 8
+    state, rail, node = _loaded_rail(eb, dense, 1, modulus * dense)
+    w = state[f"rail.w[{node}]"]
+    q_left = [state[f"rail.w[{node - 1}]"], state[f"rail.psi[{node - 1}]"], w, state[f"rail.psi[{node}]"]]
+    moment = track.element_end_moment(eb, dense, q_left)
+    source = "Hetenyi (1946) beam on elastic foundation, k = k_fastener / spacing = 60 MN/m / 0.65 m"
+    out.append(Check("track.boef.deflection_euler_bernoulli", AREA, "deflection under 100 kN, shear-rigid rail, "
+                     "dense supports", float(w_ref[0]), w, 1e-3, source, unit="m", relative=True))
+    out.append(Check("track.boef.moment_euler_bernoulli", AREA, "bending moment under 100 kN, shear-rigid rail, "
+                     "dense supports", float(m_ref[0]), moment, 5e-3, source + "; M = P / (4 beta)", unit="N m",
+                     relative=True))
+    # Timoshenko UIC60 (kappa = 0.38: shear adds about 8 % to the deflection), dense supports.
+    w_tim = track.timoshenko_foundation_deflection(uic60, modulus, LOAD)
+    state, rail, node = _loaded_rail(uic60, spacing / 16, 1, modulus * spacing / 16)
+    out.append(Check("track.boef.deflection_timoshenko", AREA, "deflection under 100 kN, UIC60 Timoshenko rail, "
+                     "dense supports", w_tim, state[f"rail.w[{node}]"], 1e-3,
+                     "Timoshenko beam on Winkler foundation, exact Fourier integral", unit="m", relative=True))
+    # Discrete fasteners at 0.65 m: the continuous value lies between the deflections with the
+    # load over a support and at mid-span.
+    over, _, n_over = _loaded_rail(uic60, spacing, 8, kp, over_support=True)
+    mid, _, n_mid = _loaded_rail(uic60, spacing, 8, kp, over_support=False)
+    w_over, w_mid = over[f"rail.w[{n_over}]"], mid[f"rail.w[{n_mid}]"]
+    out.append(Check("track.boef.discrete_bracket", AREA, "position of the continuous-foundation deflection between "
+                     "the discrete over-support (0) and mid-span (1) deflections, 0.65 m spacing", 0.5,
+                     (w_tim - w_over) / (w_mid - w_over), 0.5,
+                     "discrete supports bracket the continuous foundation (Timoshenko integral)"))
+    return out
+
+
+@case("track.self_weight", AREA, "static fastener force from rail self-weight")
+def self_weight() -> list[Check]:
+    out = []
+    for label, section, reference, tolerance, source in (
+        # 1e-6: the equilibrium solve stops at a residual of 1e-8 of the largest gravity force
+        ("uic60", track.rail_section(UIC60), None, 1e-6, "rho A g a (uniform rail, middle fastener)"),
+        ("60kg", dataclasses.replace(track.rail_section(UIC60), density=60.0 / track.rail_section(UIC60).area),
+         382.0, 1.0 / 382.0, "seed 004: 382 N for a 60 kg/m rail at 0.65 m"),
+    ):
+        b = rd.ModelBuilder(gravity=9.81)
+        rail = track.add_rail(b, "rail", section, spans=40, spacing=0.65)  # ends 13 m away: e^(-beta x) < 1e-7
+        fasteners = track.add_fasteners(b, rail, track.FastenerParameters())
+        model = b.finalize()
+        middle = fasteners[len(fasteners) // 2]
+        r = rd.simulate(model, 0.0, [sensors.force(middle, "fz")], initial_state=rd.equilibrium(model))
+        value = float(r.dataset[f"{middle}.fz"].values[0])
+        ref = section.mass_per_length * 9.81 * 0.65 if reference is None else reference
+        out.append(Check(f"track.self_weight.{label}", AREA, f"static force of the middle fastener ({label})", ref,
+                         value, tolerance, source, unit="N", relative=True))
+    return out
+
+
+@case("track.pinned_pinned", AREA, "pinned-pinned resonance of the rail")
+def pinned_pinned() -> list[Check]:
+    section = track.rail_section(UIC60)
+    out = []
+    for spacing in (0.60, 0.625, 0.65):
+        b = rd.ModelBuilder(gravity=0.0)
+        rail = track.add_rail(b, "rail", section, spans=30, spacing=spacing)
+        track.add_fasteners(b, rail, track.FastenerParameters(60e6, 50e3))
+        model = b.finalize()
+        node = rail.support_nodes[15] + rail.elements_per_span // 2  # mid-span at the centre
+        lin = analysis.linearize(model)
+        index = model.coordinate_index(f"rail.w[{node}]")
+        force = np.zeros(model.num_coordinates)
+        force[index] = 1.0
+        theory = track.pinned_pinned_frequency(section, spacing)
+
+        def peak(freqs):
+            x = np.abs(analysis.frequency_response(lin, freqs, force)[:, index])
+            return float(freqs[np.argmax(x)])
+
+        coarse = peak(np.linspace(0.9 * theory, 1.1 * theory, 201))
+        fine = peak(np.linspace(coarse - 2.0, coarse + 2.0, 201))
+        out.append(Check(f"track.pinned_pinned.span={spacing:g}", AREA,
+                         f"mid-span receptance peak, UIC60 on fasteners every {spacing:g} m", theory, fine, 1e-2,
+                         "Timoshenko beam, wavenumber pi / span (reference README: 1047 / 983 / 923 Hz)",
+                         unit="Hz", relative=True))
+    return out

@@ -1,0 +1,75 @@
+"""The structure component and the vertical Timoshenko rail (docs/track.md)."""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+import raildyn as rd
+from raildyn import sensors, track
+
+
+def _structure(builder, stiffness=None, mass=(1.0, 1.0)):
+    k = sp.csc_matrix(np.array([[2.0, -1.0], [-1.0, 2.0]]) if stiffness is None else stiffness)
+    node = rd.model.StructureNodeSpec("tip", (0, 0, 0), coordinates=(-1, -1, 1, -1, -1, -1))
+    return builder.add_structure("beam", ["a", "b"], np.array(mass), k, 0 * k, [node])
+
+
+def test_structure_input_is_checked():
+    with pytest.raises(rd.ModelError, match=r"structure 'beam'.*stiffness.*non-symmetric"):
+        _structure(rd.ModelBuilder(), stiffness=np.array([[2.0, -1.0], [0.0, 2.0]]))
+    with pytest.raises(rd.ModelError, match=r"structure 'beam'.*mass\[1\].*-1"):
+        _structure(rd.ModelBuilder(), mass=(1.0, -1.0))
+    b = rd.ModelBuilder()
+    _structure(b)
+    with pytest.raises(rd.ModelError, match=r"structure 'beam'.*node.*'root'"):
+        b.add_structure_node_marker("m", "beam", "root")
+
+
+def test_structure_sensor_units_and_energy():
+    b = rd.ModelBuilder(gravity=0.0)
+    rail = track.add_rail(b, "rail", track.rail_section("UIC60"), spans=4, spacing=0.6)
+    track.add_fasteners(b, rail, track.FastenerParameters(60e6, 0.0))
+    model = b.finalize()
+    s = model.state()
+    s["rail.w[16]"] = 1e-4
+    r = rd.simulate(model, 0.02, [sensors.coordinate("rail.w[16]"), sensors.coordinate("rail.psi[16]"),
+                                  sensors.energy("kinetic"), sensors.energy("potential")],
+                    integrator={"method": "newmark", "step": 1e-5}, output_rate=1e4, initial_state=s)
+    ds = r.dataset
+    assert ds["rail.w[16]"].attrs["units"] == "m" and ds["rail.psi[16]"].attrs["units"] == "rad"
+    e = ds["energy.kinetic"].values + ds["energy.potential"].values
+    # Newmark's trapezoidal rule conserves the energy of a linear undamped system
+    np.testing.assert_allclose(e, e[0], rtol=1e-8)
+
+
+def _loaded_rail(amplitude, constant):
+    section = track.rail_section("UIC60")
+    b = rd.ModelBuilder(gravity=0.0)
+    rail = track.add_rail(b, "rail", section, spans=20, spacing=0.6, elements_per_span=4)
+    track.add_fasteners(b, rail, track.FastenerParameters(60e6, 50e3))
+    b.add_structure_node_marker("load_point", "rail", rail.node(rail.support_nodes[10]))
+    b.add_harmonic_force("load", "load_point", amplitude=(0, 0, amplitude), frequency=5.0, constant=(0, 0, constant))
+    return b.finalize()
+
+
+def test_slow_harmonic_load_reproduces_static_deflection():
+    """A 5 Hz load, far below the rail-on-pad resonance (several hundred Hz, dynamic amplification
+    below 1e-3), deflects the rail as the same static load does: within 1 % of the equilibrium of
+    the same model (Zhai integrator on the structure)."""
+    static = rd.equilibrium(_loaded_rail(0.0, 5e4))
+    model = _loaded_rail(5e4, 0.0)
+    r = rd.simulate(model, 0.4, [sensors.displacement("load_point", "z")],
+                    integrator={"method": "zhai", "step": 2e-6}, output_rate=2e3)
+    w = r.dataset["load_point.dis_z"].values
+    node = model.coordinate_index("rail.w[40]")
+    assert np.max(np.abs(w[r.dataset["time"].values > 0.2])) == pytest.approx(static.q[node], rel=1e-2)
+
+
+def test_rail_section_library_and_errors():
+    uic = track.rail_section("UIC60")
+    assert uic.mass_per_length == pytest.approx(60.37, abs=0.01)
+    assert track.rail_section("CHN60").mass_per_length == pytest.approx(60.64, abs=0.01)
+    with pytest.raises(rd.ModelError, match=r"'S49' is unknown.*UIC60"):
+        track.rail_section("S49")
+    with pytest.raises(rd.ModelError, match=r"spacing.*> 0"):
+        track.add_rail(rd.ModelBuilder(), "r", uic, spans=2, spacing=0.0)
