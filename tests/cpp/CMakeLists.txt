@@ -14,6 +14,7 @@ set(RAILDYN_CPP_TESTS
   test_integrators
   test_linearize
   test_simulation
+  test_structure
 )
 
 foreach(test_name IN LISTS RAILDYN_CPP_TESTS)
