@@ -73,3 +73,11 @@ def test_rail_section_library_and_errors():
         track.rail_section("S49")
     with pytest.raises(rd.ModelError, match=r"spacing.*> 0"):
         track.add_rail(rd.ModelBuilder(), "r", uic, spans=2, spacing=0.0)
+
+
+def test_ballasted_support_parameters_are_checked():
+    b = rd.ModelBuilder()
+    rail = track.add_rail(b, "rail", track.rail_section("UIC60"), spans=2, spacing=0.6)
+    with pytest.raises(rd.ModelError, match=r"ballasted support.*'sleeper_mass' = 0"):
+        track.add_ballasted_supports(b, rail, track.BallastedSupport(sleeper_mass=0.0))
+    assert track.BallastedSupport().series_stiffness == pytest.approx(1 / (1 / 65e6 + 1 / 137.75e6 + 1 / 77.5e6))

@@ -118,3 +118,45 @@ def pinned_pinned() -> list[Check]:
                          "Timoshenko beam, wavenumber pi / span (reference README: 1047 / 983 / 923 Hz)",
                          unit="Hz", relative=True))
     return out
+
+
+@case("track.ballasted", AREA, "ballasted track (Zhai 2004 values): static loads through the layers")
+def ballasted_track() -> list[Check]:
+    section = track.rail_section(UIC60)
+    support = track.BallastedSupport()
+    spacing = 0.6
+    out = []
+    # Self-weight: the middle subgrade spring carries the rail span, the half sleeper and the ballast.
+    b = rd.ModelBuilder(gravity=9.81)
+    rail = track.add_rail(b, "rail", section, spans=40, spacing=spacing)
+    layers = track.add_ballasted_supports(b, rail, support)
+    model = b.finalize()
+    middle = len(layers["subgrade"]) // 2
+    channels = [sensors.force(layers[name][middle], "fz") for name in ("pad", "ballast", "subgrade")]
+    r = rd.simulate(model, 0.0, channels, initial_state=rd.equilibrium(model))
+    rail_weight = section.mass_per_length * spacing * 9.81
+    expected = {"pad": rail_weight, "ballast": rail_weight + support.sleeper_mass * 9.81,
+                "subgrade": rail_weight + (support.sleeper_mass + support.ballast_mass) * 9.81}
+    for name, ch in zip(("pad", "ballast", "subgrade"), channels):
+        out.append(Check(f"track.ballasted.self_weight.{name}", AREA, f"static force in the middle {name} layer",
+                         expected[name], float(r.dataset[ch.name].values[0]), 1e-6,
+                         "weight carried: rail span (+ half sleeper, + ballast block)", unit="N", relative=True))
+    # A point load over the middle support, gravity off: the support acts as the three layers in
+    # series, and the continuous Timoshenko foundation k = k_series / a is bracketed by the load
+    # over a support and at mid-span (as for direct fastening).
+    modulus = support.series_stiffness / spacing
+    w_tim = track.timoshenko_foundation_deflection(section, modulus, LOAD)
+    deflection = {}
+    for where in ("over", "mid"):
+        b = rd.ModelBuilder(gravity=0.0)
+        rail = track.add_rail(b, "rail", section, spans=40, spacing=spacing)
+        track.add_ballasted_supports(b, rail, support)
+        node = rail.support_nodes[20] + (0 if where == "over" else rail.elements_per_span // 2)
+        b.add_structure_node_marker("load_point", "rail", rail.node(node))
+        b.add_harmonic_force("load", "load_point", amplitude=(0, 0, 0), frequency=0.0, constant=(0, 0, LOAD))
+        deflection[where] = rd.equilibrium(b.finalize())[f"rail.w[{node}]"]
+    out.append(Check("track.ballasted.static_bracket", AREA, "position of the continuous-foundation deflection "
+                     "between over-support (0) and mid-span (1) deflections, ballasted, 0.6 m", 0.5,
+                     (w_tim - deflection["over"]) / (deflection["mid"] - deflection["over"]), 0.5,
+                     "Timoshenko beam on Winkler foundation, k = (1/kp + 1/kb + 1/ks)^-1 / a"))
+    return out
