@@ -61,6 +61,16 @@ class StructureNodeSpec:
 
 
 @dataclass(frozen=True)
+class BeamLineSpec:
+    """A beam line of a structure: node positions x [m], the Timoshenko shear parameter
+    phi = 12 EI / (kappa G A l^2) per element, and the coordinate of w at node 0 (w, psi per node)."""
+
+    x: Sequence[float]
+    phi: Sequence[float]
+    first: int = 0
+
+
+@dataclass(frozen=True)
 class ForceElementInfo:
     name: str
     kind: str
@@ -144,29 +154,42 @@ class ModelBuilder:
         return name
 
     def add_structure(self, name: str, coordinate_names: Sequence[str], mass: np.ndarray, stiffness, damping,
-                      nodes: Sequence[StructureNodeSpec]) -> str:
+                      nodes: Sequence[StructureNodeSpec], line: BeamLineSpec | None = None) -> str:
         """A linear finite-element structure (see ``raildyn.track`` for rails): lumped masses per
         coordinate [kg or kg m^2], sparse symmetric stiffness and damping (scipy.sparse), and nodes
-        that map motions (x, y, z, roll, pitch, yaw) to coordinates for markers."""
+        that map motions (x, y, z, roll, pitch, yaw) to coordinates for markers. With a `line`,
+        markers can move along it (:meth:`add_moving_marker`)."""
         import scipy.sparse as sp
 
         n = len(coordinate_names)
+        line_args = {} if line is None else dict(line_x=np.asarray(line.x, dtype=float),
+                                                 line_phi=np.asarray(line.phi, dtype=float), line_first=int(line.first))
         self._structures[name] = self._core.add_structure(
             name, list(coordinate_names), _vector(mass, n, f"{name}.mass"),
             sp.csc_matrix(stiffness, dtype=float), sp.csc_matrix(damping, dtype=float),
             [(nd.name, _vector(nd.position, 3, f"{name}.nodes.{nd.name}.position"), list(nd.coordinates),
-              list(nd.signs)) for nd in nodes])
+              list(nd.signs)) for nd in nodes], **line_args)
+        return name
+
+    def add_moving_marker(self, name: str, structure: str, x0: float, speed: float) -> str:
+        """A point moving along the beam line of `structure`: x(t) = x0 + speed t [m, m/s]. Its
+        velocity includes the convective term speed * dw/dx. Supported by the zhai and arkode
+        integrators (implicit methods, equilibrium and linearisation need constant Jacobians)."""
+        self._markers[name] = self._core.add_moving_marker(name, self._structure(structure, name), float(x0),
+                                                           float(speed))
         return name
 
     def add_structure_node_marker(self, name: str, structure: str, node: str) -> str:
         """A point at node `node` of structure `structure`."""
-        try:
-            index = self._structures[structure]
-        except KeyError:
-            raise ModelError(f"marker '{name}': field 'structure' = {structure!r} is unknown: expected one of "
-                             f"{sorted(self._structures)}") from None
-        self._markers[name] = self._core.add_structure_node_marker(name, index, node)
+        self._markers[name] = self._core.add_structure_node_marker(name, self._structure(structure, name), node)
         return name
+
+    def _structure(self, structure: str, user: str) -> _core.StructureIndex:
+        try:
+            return self._structures[structure]
+        except KeyError:
+            raise ModelError(f"marker '{user}': field 'structure' = {structure!r} is unknown: expected one of "
+                             f"{sorted(self._structures)}") from None
 
     # markers ----------------------------------------------------------------------------------
     def add_marker(self, name: str, body: str, offset: Sequence[float] = (0.0, 0.0, 0.0)) -> str:

@@ -17,7 +17,7 @@ import scipy.sparse as sp
 import yaml
 
 from raildyn.errors import ModelError
-from raildyn.model import ModelBuilder, StructureNodeSpec
+from raildyn.model import BeamLineSpec, ModelBuilder, StructureNodeSpec
 
 
 @dataclass(frozen=True)
@@ -147,7 +147,9 @@ def add_rail(builder: ModelBuilder, name: str, section: RailSection, spans: int,
     names = [f"{kind}[{i}]" for i in range(n_el + 1) for kind in ("w", "psi")]
     nodes = [StructureNodeSpec(f"n{i}", (float(x[i]), y, 0.0), coordinates=(-1, -1, 2 * i, -1, 2 * i + 1, -1),
                                signs=(1, 1, 1, 1, -1, 1)) for i in range(n_el + 1)]
-    builder.add_structure(name, names, mass, stiffness, damping_ratio_of_stiffness * stiffness, nodes)
+    phi = 12.0 * section.bending_stiffness / (section.shear_stiffness * l * l)
+    builder.add_structure(name, names, mass, stiffness, damping_ratio_of_stiffness * stiffness, nodes,
+                          line=BeamLineSpec(x, np.full(n_el, phi)))
     return Rail(name, section, x, tuple(range(0, n_el + 1, elements_per_span)), spacing, elements_per_span)
 
 

@@ -81,3 +81,49 @@ def test_ballasted_support_parameters_are_checked():
     with pytest.raises(rd.ModelError, match=r"ballasted support.*'sleeper_mass' = 0"):
         track.add_ballasted_supports(b, rail, track.BallastedSupport(sleeper_mass=0.0))
     assert track.BallastedSupport().series_stiffness == pytest.approx(1 / (1 / 65e6 + 1 / 137.75e6 + 1 / 77.5e6))
+
+
+def _rail_with_moving_load(x0=0.0, speed=10.0):
+    b = rd.ModelBuilder(gravity=0.0)
+    rail = track.add_rail(b, "rail", track.rail_section("UIC60"), spans=4, spacing=0.6, elements_per_span=4)
+    track.add_fasteners(b, rail, track.FastenerParameters(60e6, 50e3))
+    b.add_moving_marker("wheel", "rail", x0=x0, speed=speed)
+    b.add_harmonic_force("load", "wheel", amplitude=(0, 0, 0), frequency=0.0, constant=(0, 0, 1e5))
+    return b
+
+
+def test_moving_marker_must_start_on_its_structure():
+    b = rd.ModelBuilder(gravity=0.0)
+    track.add_rail(b, "rail", track.rail_section("UIC60"), spans=4, spacing=0.6)
+    with pytest.raises(rd.ModelError, match=r"marker 'wheel'.*x0.*5 m.*-1.2 to 1.2 m"):
+        b.add_moving_marker("wheel", "rail", x0=5.0, speed=10.0)
+
+
+def test_moving_marker_leaving_the_rail_stops_the_run_with_a_clear_error(tmp_path):
+    model = _rail_with_moving_load(x0=1.0, speed=10.0).finalize()
+    with pytest.raises(rd.ModelError, match=r"marker 'wheel': at t = 0.0\d+ s it is at x = 1.2\d* m, off structure"):
+        rd.simulate(model, 0.1, [sensors.displacement("wheel", "z")], integrator={"method": "zhai", "step": 1e-5},
+                    output_rate=1e4, path=tmp_path / "off.nc")
+    ds = rd.open_results(tmp_path / "off.nc")
+    assert ds.attrs["status"] == "failed" and ds.sizes["time"] > 100
+
+
+def test_moving_marker_needs_an_explicit_integrator():
+    model = _rail_with_moving_load().finalize()
+    with pytest.raises(rd.ModelError, match=r"moves along structure 'rail'.*expected zhai or arkode"):
+        rd.simulate(model, 0.01, [sensors.displacement("wheel", "z")], integrator="newmark")
+
+
+def test_moving_marker_velocity_includes_the_convective_term():
+    """On a rail held in a static deflected shape (v = 0), the moving point's vertical velocity is
+    V dw/dx (finite difference of its displacement along the rail)."""
+    model = _rail_with_moving_load(x0=-0.37, speed=10.0).finalize()
+    s = model.state()
+    n_nodes = model.num_coordinates // 2
+    x = np.linspace(-1.2, 1.2, n_nodes)
+    for i in range(n_nodes):  # w = 1e-3 sin(x), psi = dw/dx
+        s[f"rail.w[{i}]"] = 1e-3 * np.sin(x[i])
+        s[f"rail.psi[{i}]"] = 1e-3 * np.cos(x[i])
+    r = rd.simulate(model, 0.0, [sensors.velocity("wheel", "z"), sensors.displacement("wheel", "z")], initial_state=s)
+    assert r.dataset["wheel.vel_z"].values[0] == pytest.approx(10.0 * 1e-3 * np.cos(-0.37), rel=1e-3)
+    assert r.dataset["wheel.dis_z"].values[0] == pytest.approx(1e-3 * np.sin(-0.37), rel=1e-3)

@@ -27,12 +27,30 @@ void RequireSymmetricFinite(const std::string& s, const std::string& field, cons
     throw ModelError(Invalid(s, field, "a non-symmetric matrix", "a symmetric matrix"));
 }
 
+void RequireLine(const std::string& s, const BeamLine& line, int n) {
+  const auto nodes = line.x.size();
+  if (nodes == 0) return;
+  if (nodes < 2 || line.phi.size() != nodes - 1)
+    throw ModelError(Invalid(s, "line", std::to_string(nodes) + " nodes, " + std::to_string(line.phi.size()) + " elements",
+                             "at least 2 nodes and one shear parameter per element"));
+  for (Eigen::Index i = 1; i < nodes; ++i)
+    if (!(line.x[i] > line.x[i - 1]))
+      throw ModelError(Invalid(s, "line.x[" + std::to_string(i) + "]", FormatNumber(line.x[i]),
+                               "strictly increasing node positions"));
+  if (!(line.phi.array() >= 0.0).all() || !line.phi.allFinite())
+    throw ModelError(Invalid(s, "line.phi", "a negative or non-finite value", "shear parameters >= 0"));
+  if (line.first < 0 || line.stride != 2 || line.first + line.stride * (nodes - 1) + 1 >= n)
+    throw ModelError(Invalid(s, "line", "first " + std::to_string(line.first) + ", stride " + std::to_string(line.stride),
+                             "coordinates of w and psi inside the structure's " + std::to_string(n)));
+}
+
 }  // namespace
 
 Structure::Structure(std::string name, std::vector<std::string> coordinate_names, VectorX mass,
-                     Sparse stiffness, Sparse damping, std::vector<StructureNode> nodes)
+                     Sparse stiffness, Sparse damping, std::vector<StructureNode> nodes, BeamLine line)
     : name_(std::move(name)), coordinate_names_(std::move(coordinate_names)), mass_(std::move(mass)),
-      stiffness_(std::move(stiffness)), damping_(std::move(damping)), nodes_(std::move(nodes)) {
+      stiffness_(std::move(stiffness)), damping_(std::move(damping)), nodes_(std::move(nodes)),
+      line_(std::move(line)) {
   if (name_.empty()) throw ModelError("structure: field 'name' is empty: expected a non-empty name");
   const int n = num_dofs();
   if (n == 0) throw ModelError(Invalid(name_, "mass", "0 coordinates", "at least one coordinate"));
@@ -47,6 +65,7 @@ Structure::Structure(std::string name, std::vector<std::string> coordinate_names
   RequireSymmetricFinite(name_, "damping", damping_, n);
   stiffness_.makeCompressed();
   damping_.makeCompressed();
+  RequireLine(name_, line_, n);
   for (size_t k = 0; k < nodes_.size(); ++k)
     for (int c = 0; c < 6; ++c) {
       const int i = nodes_[k].coordinates[static_cast<size_t>(c)];
@@ -54,6 +73,43 @@ Structure::Structure(std::string name, std::vector<std::string> coordinate_names
         throw ModelError(Invalid(name_, "nodes[" + std::to_string(k) + "].coordinates[" + std::to_string(c) + "]",
                                  std::to_string(i), "-1 or a coordinate index below " + std::to_string(n)));
     }
+}
+
+bool Structure::LocateOnLine(double x, LinePoint& point) const {
+  const VectorX& xs = line_.x;
+  const Eigen::Index nodes = xs.size();
+  if (nodes < 2 || !(x >= xs[0] && x <= xs[nodes - 1])) return false;
+  // uniform lines (rails) are found in O(1); others by bisection
+  const double h0 = (xs[nodes - 1] - xs[0]) / static_cast<double>(nodes - 1);
+  Eigen::Index e = std::min<Eigen::Index>(nodes - 2, static_cast<Eigen::Index>((x - xs[0]) / h0));
+  if (!(x >= xs[e] && x <= xs[e + 1])) {
+    const double* it = std::upper_bound(xs.data(), xs.data() + nodes, x);
+    e = std::clamp<Eigen::Index>((it - xs.data()) - 1, 0, nodes - 2);
+  }
+  const double l = xs[e + 1] - xs[e];
+  const double xi = (x - xs[e]) / l;
+  const double p = line_.phi[e];
+  const double c = 1.0 / (1.0 + p);
+  // Friedman-Kosmatka interdependent interpolation on (w1, psi1, w2, psi2)
+  const double xi2 = xi * xi, xi3 = xi2 * xi;
+  const Eigen::Vector4d nw(c * (2 * xi3 - 3 * xi2 - p * xi + 1 + p),
+                           c * l * (xi3 - (2 + p / 2) * xi2 + (1 + p / 2) * xi),
+                           -c * (2 * xi3 - 3 * xi2 - p * xi),
+                           c * l * (xi3 - (1 - p / 2) * xi2 - (p / 2) * xi));
+  const Eigen::Vector4d npsi(6 * c / l * (xi2 - xi), c * (3 * xi2 - (4 + p) * xi + 1 + p),
+                             -6 * c / l * (xi2 - xi), c * (3 * xi2 - (2 - p) * xi));
+  const Eigen::Vector4d dnw(c / l * (6 * xi2 - 6 * xi - p), c * (3 * xi2 - (4 + p) * xi + 1 + p / 2),
+                            -c / l * (6 * xi2 - 6 * xi - p), c * (3 * xi2 - (2 - p) * xi - p / 2));
+  const Eigen::Vector4d dnpsi(6 * c / (l * l) * (2 * xi - 1), c / l * (6 * xi - 4 - p),
+                              -6 * c / (l * l) * (2 * xi - 1), c / l * (6 * xi - 2 + p));
+  point.first = line_.first + line_.stride * static_cast<int>(e);
+  point.jacobian.setZero();
+  point.slope.setZero();
+  point.jacobian.row(2) = nw.transpose();
+  point.jacobian.row(4) = -npsi.transpose();  // pitch about +y = -psi
+  point.slope.row(2) = dnw.transpose();
+  point.slope.row(4) = -dnpsi.transpose();
+  return true;
 }
 
 int Structure::FindNode(const std::string& node) const {

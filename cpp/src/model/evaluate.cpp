@@ -4,6 +4,29 @@
 
 namespace raildyn {
 
+namespace {
+
+void CalcMovingMarkerKinematics(const Model& model, const Marker& mk, const State& state, Workspace& ws,
+                                MarkerKinematics& k) {
+  const MovingMarker& mm = model.moving_markers()[static_cast<size_t>(mk.moving)];
+  const Structure& s = model.structure(mm.structure);
+  const double x = mm.x0 + mm.speed * state.time;
+  LinePoint point;
+  if (!s.LocateOnLine(x, point))
+    throw ModelError("marker '" + mk.name + "': at t = " + FormatNumber(state.time) + " s it is at x = " +
+                     FormatNumber(x) + " m, off structure '" + s.name() + "' (" + FormatNumber(s.line().x[0]) +
+                     " to " + FormatNumber(s.line().x[s.line().x.size() - 1]) +
+                     " m): expected a run that keeps moving markers on their structure");
+  const int first = model.structure_offset(mm.structure) + point.first;
+  const auto q = state.q.segment<4>(first);
+  k.displacement.noalias() = point.jacobian * q;
+  k.velocity.noalias() = point.jacobian * state.v.segment<4>(first) + mm.speed * (point.slope * q);
+  ws.moving_first[static_cast<size_t>(mk.moving)] = first;
+  ws.moving_jacobians[static_cast<size_t>(mk.moving)] = point.jacobian;
+}
+
+}  // namespace
+
 // The marker Jacobians are 6 x n column-major blocks: products are sums of fixed-size 6-vectors,
 // which Eigen vectorises whatever n is (1 for a chain mass, 6 + modes for a carbody).
 void CalcMarkerKinematics(const Model& model, const State& state, Workspace& ws) {
@@ -16,6 +39,10 @@ void CalcMarkerKinematics(const Model& model, const State& state, Workspace& ws)
     MarkerKinematics& k = ws.marker_kinematics[i];
     k.displacement.setZero();
     k.velocity.setZero();
+    if (mk.moving >= 0) {
+      CalcMovingMarkerKinematics(model, mk, state, ws, k);
+      continue;
+    }
     const double* j = pool + mk.jacobian_offset;
     for (int c = 0; c < mk.num_dofs; ++c) {
       const Eigen::Map<const Vector6> column(j + 6 * c);
@@ -90,6 +117,11 @@ void CalcGeneralizedForces(const Model& model, const State& state, Workspace& ws
   for (size_t slot = 0; slot < slot_markers.size(); ++slot) {
     const Marker& mk = markers[static_cast<size_t>(slot_markers[slot])];
     const Vector6& w = ws.element_wrenches[slot];
+    if (mk.moving >= 0) {
+      const size_t k = static_cast<size_t>(mk.moving);
+      ws.f_elements.segment<4>(ws.moving_first[k]).noalias() += ws.moving_jacobians[k].transpose() * w;
+      continue;
+    }
     const double* j = pool + mk.jacobian_offset;
     for (int c = 0; c < mk.num_dofs; ++c) f[mk.dof_offset + c] += Eigen::Map<const Vector6>(j + 6 * c).dot(w);
   }
@@ -205,6 +237,10 @@ double CalcNonConservativePower(const Model& model, const State& state, Workspac
 Vector6 MarkerAcceleration(const Model& model, MarkerIndex marker, const Workspace& ws) {
   const Marker& mk = model.marker(marker);
   if (mk.num_dofs == 0) return Vector6::Zero();
+  if (mk.moving >= 0) {  // the structure's acceleration at the moving point (convective terms omitted)
+    const size_t k = static_cast<size_t>(mk.moving);
+    return ws.moving_jacobians[k] * ws.accelerations.segment<4>(ws.moving_first[k]);
+  }
   return model.MarkerJacobian(marker) * ws.accelerations.segment(mk.dof_offset, mk.num_dofs);
 }
 

@@ -88,6 +88,10 @@ int Model::FindInternalState(const std::string& name) const {
 
 Eigen::Map<const MatrixX> Model::MarkerJacobian(MarkerIndex index) const {
   const Marker& m = marker(index);
+  if (m.moving >= 0)
+    throw ModelError("marker '" + m.name + "' moves along structure '" + structures_.at(m.structure.value()).name() +
+                     "': its Jacobian changes with time; implicit integrators (newmark, generalized_alpha, cvode), "
+                     "equilibrium and linearisation do not support moving markers yet: expected zhai or arkode");
   return Eigen::Map<const MatrixX>(jacobian_pool_.data() + m.jacobian_offset, 6, m.num_dofs);
 }
 
@@ -125,6 +129,8 @@ State Model::MakeState() const {
 Workspace Model::MakeWorkspace() const {
   Workspace ws;
   ws.marker_kinematics.resize(markers_.size());
+  ws.moving_first.assign(moving_markers_.size(), 0);
+  ws.moving_jacobians.assign(moving_markers_.size(), Eigen::Matrix<double, 6, 4>::Zero());
   ws.element_wrenches.assign(static_cast<size_t>(num_wrench_slots_), Vector6::Zero());
   ws.element_outputs = VectorX::Zero(num_element_outputs_);
   ws.internal_state_derivatives = VectorX::Zero(num_internal_states_);

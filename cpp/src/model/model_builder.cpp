@@ -67,6 +67,37 @@ MarkerIndex ModelBuilder::AddStructureNodeMarker(const std::string& name, Struct
   return MarkerIndex(num_markers() - 1);
 }
 
+MarkerIndex ModelBuilder::AddMovingMarker(const std::string& name, StructureIndex structure, double x0,
+                                          double speed) {
+  RequireOpen();
+  RequireUniqueName("marker", name);
+  if (!structure.is_valid() || structure.value() >= static_cast<int>(structures_.size()))
+    throw ModelError(InvalidField("marker", name, "structure", std::to_string(structure.value()),
+                                  "the index of a structure of this builder"));
+  const Structure& s = structures_[static_cast<size_t>(structure.value())];
+  if (!s.has_line())
+    throw ModelError(InvalidField("marker", name, "structure", "'" + s.name() + "'",
+                                  "a structure with a beam line (a rail) to move along"));
+  if (!std::isfinite(x0) || !std::isfinite(speed))
+    throw ModelError(InvalidField("marker", name, "x0/speed", FormatNumber(x0) + "/" + FormatNumber(speed),
+                                  "finite values in m and m/s"));
+  LinePoint probe;
+  if (!s.LocateOnLine(x0, probe))
+    throw ModelError(InvalidField("marker", name, "x0", FormatNumber(x0) + " m",
+                                  "a position on structure '" + s.name() + "' (" + FormatNumber(s.line().x[0]) +
+                                      " to " + FormatNumber(s.line().x[s.line().x.size() - 1]) + " m)"));
+  Marker m;
+  m.name = name;
+  m.structure = structure;
+  m.moving = static_cast<int>(moving_markers_.size());
+  m.position = Vector3(x0, 0.0, 0.0);
+  m.offset = m.position;
+  moving_markers_.push_back({MarkerIndex(num_markers()), structure, x0, speed});
+  kind_by_name_.emplace(name, "marker");
+  markers_.push_back(m);
+  return MarkerIndex(num_markers() - 1);
+}
+
 MarkerIndex ModelBuilder::AddMarker(const std::string& name, BodyIndex body, const Vector3& offset) {
   RequireOpen();
   RequireUniqueName("marker", name);
@@ -140,6 +171,7 @@ std::shared_ptr<const Model> ModelBuilder::Finalize() {
   m.bodies_ = std::move(bodies_);
   m.structures_ = std::move(structures_);
   m.markers_ = std::move(markers_);
+  m.moving_markers_ = std::move(moving_markers_);
   m.elements_ = std::move(elements_);
 
   // Coordinates: bodies in the order they were added.
@@ -219,6 +251,11 @@ std::shared_ptr<const Model> ModelBuilder::Finalize() {
     Marker& mk = m.markers_[i];
     m.marker_by_name_[mk.name] = static_cast<int>(i);
     mk.jacobian_offset = static_cast<int>(m.jacobian_pool_.size());
+    if (mk.moving >= 0) {  // Jacobian and coordinates live in the Workspace
+      mk.dof_offset = m.structure_offsets_[static_cast<size_t>(mk.structure.value())];
+      mk.num_dofs = 4;
+      continue;
+    }
     if (mk.structure.is_valid()) {
       const Structure& st = m.structures_[static_cast<size_t>(mk.structure.value())];
       const auto [first, count] = st.NodeRange(mk.structure_node);

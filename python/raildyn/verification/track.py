@@ -160,3 +160,50 @@ def ballasted_track() -> list[Check]:
                      (w_tim - deflection["over"]) / (deflection["mid"] - deflection["over"]), 0.5,
                      "Timoshenko beam on Winkler foundation, k = (1/kp + 1/kb + 1/ks)^-1 / a"))
     return out
+
+
+def _moving_load_run(speed, x0, duration, spacing=0.6, elements_per_span=4):
+    """A 100 kN load moving at `speed` over a UIC60 rail on fasteners (Zhai, h = 1e-5 s)."""
+    section = track.rail_section(UIC60)
+    b = rd.ModelBuilder(gravity=0.0)
+    rail = track.add_rail(b, "rail", section, spans=40, spacing=spacing, elements_per_span=elements_per_span)
+    track.add_fasteners(b, rail, track.FastenerParameters(60e6, 50e3))
+    b.add_moving_marker("load_point", "rail", x0=x0, speed=speed)
+    b.add_harmonic_force("load", "load_point", amplitude=(0, 0, 0), frequency=0.0, constant=(0, 0, LOAD))
+    r = rd.simulate(b.finalize(), duration, [sensors.displacement("load_point", "z")],
+                    integrator={"method": "zhai", "step": 1e-5}, output_rate=1e4)
+    return r.dataset["time"].values, r.dataset["load_point.dis_z"].values, rail
+
+
+@case("track.moving_load", AREA, "a load moving along the rail")
+def moving_load() -> list[Check]:
+    out = []
+    # Quasi-static: at 5 m/s the load passes a span in 0.12 s, far slower than the rail-on-pad
+    # resonance (dynamic amplification below 1e-3): the deflection under it over a support and at
+    # mid-span equals the static deflection of the same model with the load on that node.
+    speed, x0 = 5.0, -1.5
+    t, w, rail = _moving_load_run(speed, x0, 0.38)
+    section = track.rail_section(UIC60)
+    for label, x in (("over_support", 0.0), ("mid_span", 0.3)):  # both are nodes of the rail
+        static, _, loaded = _loaded_rail(section, 0.6, 4, 60e6, over_support=(label == "over_support"), length=24.0)
+        reference = static[f"rail.w[{loaded}]"]
+        value = float(np.interp((x - x0) / speed, t, w))
+        out.append(Check(f"track.moving_load.quasi_static.{label}", AREA,
+                         f"deflection under a 100 kN load moving at 5 m/s, {label.replace('_', ' ')} (x = {x:g} m)",
+                         reference, value, 2e-3, "static deflection of the same rail (equilibrium, load on the node)",
+                         unit="m", relative=True))
+    # Fastener passing: at 20 m/s over 0.6 m spacing the deflection under the load oscillates at
+    # V / a = 33.3 Hz.
+    speed, spacing = 20.0, 0.6
+    t, w, _ = _moving_load_run(speed, -6.0, 0.6, spacing=spacing)
+    keep = t >= 0.1
+    y = w[keep] - w[keep].mean()
+    n = 1 << 18  # zero-padded FFT: 0.04 Hz bins
+    spectrum = np.abs(np.fft.rfft(y * np.hanning(y.size), n))
+    freqs = np.fft.rfftfreq(n, d=float(t[1] - t[0]))
+    band = freqs > 5.0
+    peak = float(freqs[band][np.argmax(spectrum[band])])
+    out.append(Check("track.moving_load.fastener_passing", AREA, "dominant frequency of the deflection under a load "
+                     "moving at 20 m/s over fasteners every 0.6 m", speed / spacing, peak, 1e-2,
+                     "fastener-passing frequency V / a", unit="Hz", relative=True))
+    return out

@@ -24,14 +24,26 @@ struct Marker {
   std::string name;
   BodyIndex body;        // invalid for a ground or structure marker
   int node = -1;         // interface node of a modal body, or -1
-  StructureIndex structure;  // valid for a structure-node marker
+  StructureIndex structure;  // valid for a structure-node or moving marker
   int structure_node = -1;
+  int moving = -1;           // index into Model::moving_markers(), or -1
   Vector3 offset = Vector3::Zero();  // from the centre of gravity (body markers) [m]
   Vector3 position = Vector3::Zero(); // reference position in the track frame [m]
   // Set by Finalize():
   int dof_offset = 0;      // first coordinate the marker moves with (its body's, or its node's)
   int num_dofs = 0;        // coordinates it moves with (0 for ground)
   int jacobian_offset = 0; // into Model's Jacobian pool: 6 x num_dofs, column-major
+};
+
+/// A marker that travels along a structure's beam line, x(t) = x0 + speed t (a moving load; later
+/// a wheel's contact point). Its Jacobian changes with time and lives in the Workspace; its
+/// velocity is the total rate of the displacement at the moving point,
+///   u' = J(x) q' + speed (dJ/dx) q.
+struct MovingMarker {
+  MarkerIndex marker;
+  StructureIndex structure;
+  double x0 = 0.0;     // [m]
+  double speed = 0.0;  // [m/s]
 };
 
 /// A contiguous block of the block-diagonal mass matrix (one body).
@@ -65,6 +77,7 @@ class Model {
   }
   const Body& body(BodyIndex index) const { return bodies_.at(index.value()); }
   const std::vector<Structure>& structures() const { return structures_; }
+  const std::vector<MovingMarker>& moving_markers() const { return moving_markers_; }
   const Structure& structure(StructureIndex index) const { return structures_.at(index.value()); }
   StructureIndex FindStructure(const std::string& name) const;
   /// Offset of a structure's first coordinate in q and v (structures follow the bodies).
@@ -131,6 +144,7 @@ class Model {
   std::vector<int> structure_offsets_;
   std::unordered_map<std::string, int> structure_by_name_;
   std::vector<Marker> markers_;
+  std::vector<MovingMarker> moving_markers_;
   std::vector<std::shared_ptr<const ForceElement>> elements_;
   std::unordered_map<std::string, int> body_by_name_, marker_by_name_, element_by_name_;
   std::unordered_map<std::string, int> coordinate_by_name_, internal_state_by_name_;

@@ -24,6 +24,8 @@ class ModelBuilder {
   MarkerIndex AddMarker(const std::string& name, BodyIndex body, const Vector3& offset);
   /// A marker at an interface node of a modal body.
   MarkerIndex AddNodeMarker(const std::string& name, BodyIndex body, const std::string& node);
+  /// A marker moving along a structure's beam line: x(t) = x0 + speed t.
+  MarkerIndex AddMovingMarker(const std::string& name, StructureIndex structure, double x0, double speed);
   /// A marker fixed to the track-following ground frame at `position` [m].
   MarkerIndex AddGroundMarker(const std::string& name, const Vector3& position);
   ForceElementIndex AddForceElement(std::shared_ptr<const ForceElement> element);
@@ -44,6 +46,7 @@ class ModelBuilder {
   std::vector<Body> bodies_;
   std::vector<Structure> structures_;
   std::vector<Marker> markers_;
+  std::vector<MovingMarker> moving_markers_;
   std::vector<std::shared_ptr<const ForceElement>> elements_;
   std::unordered_map<std::string, std::string> kind_by_name_;  // every name used, and its kind
 };

@@ -12,6 +12,8 @@ namespace raildyn {
 struct Workspace {
   // stage 1, kinematics
   std::vector<MarkerKinematics> marker_kinematics;  // per marker
+  std::vector<int> moving_first;                    // per moving marker: first coordinate now
+  std::vector<Eigen::Matrix<double, 6, 4>> moving_jacobians;  // per moving marker: J now
   // stage 2, force elements
   std::vector<Vector6> element_wrenches;  // per (element, marker) attachment, element order
   VectorX element_outputs;                // all elements' outputs, element order
