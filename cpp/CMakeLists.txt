@@ -18,6 +18,7 @@ add_library(raildyn_core STATIC
   src/integrate/cvode_bdf.cpp
   src/integrate/equilibrium.cpp
   src/integrate/linearize.cpp
+  src/integrate/track_window.cpp
   src/io/sensor.cpp
   src/io/simulation.cpp
 )

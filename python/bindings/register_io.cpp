@@ -12,6 +12,14 @@ void RegisterIo(py::module_& m) {
       .def_readwrite("target", &SensorSpec::target)
       .def_readwrite("component", &SensorSpec::component);
 
+  py::class_<TrackWindow>(m, "TrackWindow")
+      .def(py::init<>())
+      .def_readwrite("period", &TrackWindow::period)
+      .def_readwrite("from_", &TrackWindow::from)
+      .def_readwrite("from_states", &TrackWindow::from_states)
+      .def_readwrite("trigger_marker", &TrackWindow::trigger_marker)
+      .def_readwrite("trigger_x", &TrackWindow::trigger_x);
+
   py::class_<RunOptions>(m, "RunOptions")
       .def(py::init<>())
       .def_readwrite("t_end", &RunOptions::t_end)
@@ -29,11 +37,13 @@ void RegisterIo(py::module_& m) {
 
   py::class_<Simulation>(m, "Simulation")
       .def(py::init([](std::shared_ptr<Model> model, const IntegratorOptions& integrator,
-                       const std::vector<SensorSpec>& sensors, const RunOptions& run) {
-             return std::make_unique<Simulation>(model, MakeIntegrator(model, integrator),
-                                                 ResolveSensors(*model, sensors), run);
+                       const std::vector<SensorSpec>& sensors, const RunOptions& run, const TrackWindow& window) {
+             auto integ = MakeIntegrator(model, integrator);
+             integ->SetTrackWindow(window);
+             return std::make_unique<Simulation>(model, std::move(integ), ResolveSensors(*model, sensors), run);
            }),
-           py::arg("model"), py::arg("integrator"), py::arg("sensors"), py::arg("run"))
+           py::arg("model"), py::arg("integrator"), py::arg("sensors"), py::arg("run"),
+           py::arg("window") = TrackWindow())
       .def_property_readonly("channels",
                              [](const Simulation& s) {
                                std::vector<std::tuple<std::string, std::string, std::string>> out;

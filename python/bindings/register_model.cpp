@@ -66,6 +66,7 @@ void RegisterModel(py::module_& m) {
       .def_readwrite("q", &State::q)
       .def_readwrite("v", &State::v)
       .def_readwrite("s", &State::s)
+      .def_readwrite("track_shift", &State::track_shift)
       .def("copy", [](const State& s) { return State(s); });
 
   py::class_<Model, std::shared_ptr<Model>>(m, "Model")

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import scipy.sparse
 import typing
-__all__: list[str] = ['BodyIndex', 'EquilibriumOptions', 'EquilibriumResult', 'ForceElementIndex', 'Integrator', 'IntegratorOptions', 'LinearizedSystem', 'MarkerIndex', 'Mode', 'Model', 'ModelBuilder', 'RunOptions', 'RunSummary', 'SensorSpec', 'Simulation', 'State', 'StructureIndex', 'calc_modes', 'eigen_version', 'initialize_internal_states', 'linearize', 'make_integrator', 'solve_equilibrium', 'sundials_version']
+__all__: list[str] = ['BodyIndex', 'EquilibriumOptions', 'EquilibriumResult', 'ForceElementIndex', 'Integrator', 'IntegratorOptions', 'LinearizedSystem', 'MarkerIndex', 'Mode', 'Model', 'ModelBuilder', 'RunOptions', 'RunSummary', 'SensorSpec', 'Simulation', 'State', 'StructureIndex', 'TrackWindow', 'calc_modes', 'eigen_version', 'initialize_internal_states', 'linearize', 'make_integrator', 'solve_equilibrium', 'sundials_version']
 class BodyIndex:
     def __repr__(self) -> str:
         ...
@@ -54,6 +54,12 @@ class State:
         ...
     @time.setter
     def time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def track_shift(self) -> float:
+        ...
+    @track_shift.setter
+    def track_shift(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def v(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
@@ -312,6 +318,39 @@ class SensorSpec:
     target: str
     def __init__(self, name: str, quantity: str, target: str = '', component: str = '') -> None:
         ...
+class TrackWindow:
+    def __init__(self) -> None:
+        ...
+    @property
+    def from_(self) -> list[int]:
+        ...
+    @from_.setter
+    def from_(self, arg0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def from_states(self) -> list[int]:
+        ...
+    @from_states.setter
+    def from_states(self, arg0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def period(self) -> float:
+        ...
+    @period.setter
+    def period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def trigger_marker(self) -> int:
+        ...
+    @trigger_marker.setter
+    def trigger_marker(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def trigger_x(self) -> float:
+        ...
+    @trigger_x.setter
+    def trigger_x(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class RunOptions:
     def __init__(self) -> None:
         ...
@@ -359,7 +398,7 @@ class RunSummary:
     def wall_seconds(self) -> float:
         ...
 class Simulation:
-    def __init__(self, model: Model, integrator: IntegratorOptions, sensors: collections.abc.Sequence[SensorSpec], run: RunOptions) -> None:
+    def __init__(self, model: Model, integrator: IntegratorOptions, sensors: collections.abc.Sequence[SensorSpec], run: RunOptions, window: TrackWindow = ...) -> None:
         ...
     def num_samples(self, t_start: typing.SupportsFloat | typing.SupportsIndex) -> int:
         ...

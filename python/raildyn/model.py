@@ -379,6 +379,7 @@ class State:
         self.q = np.array(core.q, dtype=float)
         self.v = np.array(core.v, dtype=float)
         self.s = np.array(core.s, dtype=float)
+        self.track_shift = float(core.track_shift)
 
     def _locate(self, name: str) -> tuple[np.ndarray, int]:
         if name in self.model._internal_state_index:
@@ -417,6 +418,7 @@ class State:
         core.q = self.q
         core.v = self.v
         core.s = self.s
+        core.track_shift = float(self.track_shift)
         return core
 
     @classmethod

@@ -105,13 +105,15 @@ def simulate(
     progress: ProgressCallback | None = None,
     progress_interval: float = 0.5,
     attributes: dict | None = None,
+    window=None,
 ) -> Result:
     """Integrates `model` from `initial_state` (default: the reference state at t = 0) to `t_end`.
 
     Sensors are sampled at `output_rate` [Hz] (default: 1 kHz, or the step rate of a fixed-step
     integrator if lower). With `path`, samples are streamed to a netCDF4 file in chunks of
     `chunk_size` (memory stays bounded for any run length) and the returned dataset reads that file
-    lazily; without it they are kept in memory. `progress(t_sim, t_end, wall_seconds)` is called
+    lazily; without it they are kept in memory. `window` (from :func:`raildyn.track.travelling_window`)
+    lets the track section travel with the loads, so any run length costs the same per step. `progress(t_sim, t_end, wall_seconds)` is called
     about every `progress_interval` wall seconds; returning False stops the run cleanly.
 
     Raises :class:`raildyn.DivergenceError` (with ``time`` and ``component``) when the state
@@ -134,7 +136,8 @@ def simulate(
     run.output_interval = 1.0 / float(output_rate)
     run.chunk_size = int(chunk_size)
     run.progress_interval = float(progress_interval)
-    sim = _core.Simulation(model.core, settings.to_core(), [s.to_core() for s in sensors], run)
+    core_window = window.to_core() if window is not None else _core.TrackWindow()
+    sim = _core.Simulation(model.core, settings.to_core(), [s.to_core() for s in sensors], run, core_window)
 
     from raildyn import __version__
 

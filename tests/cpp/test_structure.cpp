@@ -2,6 +2,7 @@
 // same system built from bodies and springs, and its input is validated.
 #include <gtest/gtest.h>
 
+#include "raildyn/integrate/track_window.hpp"
 #include "raildyn/io/sensor.hpp"
 #include "raildyn/model/errors.hpp"
 #include "raildyn/model/evaluate.hpp"
@@ -100,6 +101,29 @@ TEST(Structure, RejectsBadInput) {
   }
   EXPECT_THROW(Structure("slab", {"a", "b"}, Eigen::Vector2d(1.0, 0.0), Sparse(2, 2), Sparse(2, 2), {}), ModelError);
   EXPECT_THROW(Structure("slab", {"a"}, Eigen::Vector2d(1.0, 1.0), Sparse(2, 2), Sparse(2, 2), {}), ModelError);
+}
+
+}  // namespace
+}  // namespace raildyn
+
+namespace raildyn {
+namespace {
+
+// Track window relabelling (integrate/track_window.hpp): each coordinate takes the value of its
+// `from` coordinate once per shift, and the track shift grows by one period per shift.
+TEST(TrackWindow, ShiftRelabelsStateAndCountsPeriods) {
+  TrackWindow w;
+  w.period = 0.6;
+  w.from = {1, 2, 2, 3};  // a chain of 3 moving one place; the front (2) keeps its value; 3 outside
+  State s;
+  s.q = Eigen::Vector4d(10, 20, 30, 40);
+  s.v = Eigen::Vector4d(1, 2, 3, 4);
+  s.s = VectorX();
+  VectorX scratch;
+  ShiftState(w, 2, s, scratch);
+  EXPECT_EQ(s.q, Eigen::Vector4d(30, 30, 30, 40));
+  EXPECT_EQ(s.v, Eigen::Vector4d(3, 3, 3, 4));
+  EXPECT_DOUBLE_EQ(s.track_shift, 1.2);
 }
 
 }  // namespace

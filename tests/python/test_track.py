@@ -127,3 +127,28 @@ def test_moving_marker_velocity_includes_the_convective_term():
     r = rd.simulate(model, 0.0, [sensors.velocity("wheel", "z"), sensors.displacement("wheel", "z")], initial_state=s)
     assert r.dataset["wheel.vel_z"].values[0] == pytest.approx(10.0 * 1e-3 * np.cos(-0.37), rel=1e-3)
     assert r.dataset["wheel.dis_z"].values[0] == pytest.approx(1e-3 * np.sin(-0.37), rel=1e-3)
+
+
+def test_travelling_window_is_validated():
+    b = _rail_with_moving_load(x0=-0.3, speed=10.0)
+    model = b.finalize()
+    bad = track.TravellingWindow(0.6, np.arange(model.num_coordinates - 1), 0, 0.0)
+    with pytest.raises(rd.ModelError, match=r"track window.*'from'.*expected \d+, one per coordinate"):
+        rd.simulate(model, 0.01, [sensors.displacement("wheel", "z")], window=bad)
+    not_moving = track.TravellingWindow(0.6, np.arange(model.num_coordinates), 0, 0.0)
+    with pytest.raises(rd.ModelError, match=r"trigger_marker.*moving marker"):
+        rd.simulate(model, 0.01, [sensors.displacement("wheel", "z")], window=not_moving)
+
+
+def test_window_shift_relabels_rail_and_supports():
+    b = rd.ModelBuilder(gravity=0.0)
+    rail = track.add_rail(b, "rail", track.rail_section("UIC60"), spans=3, spacing=0.6, elements_per_span=2)
+    track.add_ballasted_supports(b, rail, track.BallastedSupport())
+    b.add_moving_marker("wheel", "rail", x0=0.0, speed=1.0)
+    model = b.finalize()
+    w = track.travelling_window(model, rail, "wheel")
+    names = model.coordinate_names
+    src = {names[i]: names[j] for i, j in enumerate(w.from_index)}
+    assert src["rail.w[0]"] == "rail.w[2]" and src["rail.psi[3]"] == "rail.psi[5]"
+    assert src["rail.w[6]"] == "rail.w[6]"  # the front period keeps its values
+    assert src["rail_sleeper0.z"] == "rail_sleeper1.z" and src["rail_ballast3.z"] == "rail_ballast3.z"

@@ -40,6 +40,7 @@ void ArkodeErkIntegrator::Check(int flag, const char* call, double t) const {
 void ArkodeErkIntegrator::Initialize(const State& initial) {
   model_->CheckFinite(initial);
   system_.Pack(initial, y_.get());
+  system_.set_track_shift(initial.track_shift);
   t0_ = initial.time;
   if (memory_) ERKStepFree(&memory_);
   memory_ = ERKStepCreate(ErkRhs, initial.time, y_.get(), context_);
@@ -65,6 +66,15 @@ void ArkodeErkIntegrator::AdvanceTo(double t_out, State& state) {
   Check(flag, "ERKStepEvolve", t_reached);
   system_.Unpack(t_out, y_.get(), state);
   model_->CheckFinite(state);
+  // The window shifts at output times (the solver's history is restarted after a relabelling).
+  const int shifts = TrackShiftsDue(*model_, window_, state);
+  if (shifts > 0) {
+    ShiftState(window_, shifts, state, shift_scratch_);
+    track_shifts_ += shifts;
+    system_.set_track_shift(state.track_shift);
+    system_.Pack(state, y_.get());
+    Check(ERKStepReInit(memory_, ErkRhs, t_out, y_.get()), "ERKStepReInit", t_out);
+  }
 }
 
 IntegratorStatistics ArkodeErkIntegrator::Statistics() const {
@@ -82,6 +92,7 @@ IntegratorStatistics ArkodeErkIntegrator::Statistics() const {
           {"rhs_evaluations", static_cast<double>(nfe)},
           {"error_test_failures", static_cast<double>(fails)},
           {"last_step_size", last},
+          {"track_shifts", static_cast<double>(track_shifts_)},
           {"rtol", options_.rtol},
           {"atol", options_.atol}};
 }

@@ -65,6 +65,7 @@ void CvodeBdfIntegrator::Check(int flag, const char* call, double t) const {
 void CvodeBdfIntegrator::Initialize(const State& initial) {
   model_->CheckFinite(initial);
   system_.Pack(initial, y_.get());
+  system_.set_track_shift(initial.track_shift);
   const double t0 = initial.time;
   if (!initialized_) {
     Check(CVodeInit(memory_, CvRhs, t0, y_.get()), "CVodeInit", t0);
@@ -90,6 +91,14 @@ void CvodeBdfIntegrator::AdvanceTo(double t_out, State& state) {
   Check(flag, "CVode", t_reached);
   system_.Unpack(t_out, y_.get(), state);
   model_->CheckFinite(state);
+  const int shifts = TrackShiftsDue(*model_, window_, state);
+  if (shifts > 0) {  // relabel and restart the solver's history at the output time
+    ShiftState(window_, shifts, state, shift_scratch_);
+    track_shifts_ += shifts;
+    system_.set_track_shift(state.track_shift);
+    system_.Pack(state, y_.get());
+    Check(CVodeReInit(memory_, t_out, y_.get()), "CVodeReInit", t_out);
+  }
 }
 
 IntegratorStatistics CvodeBdfIntegrator::Statistics() const {

@@ -103,6 +103,7 @@ bool GeneralizedAlphaIntegrator::Newton(bool fresh_jacobian) {
   const double t_new = t0_ + static_cast<double>(steps_ + 1) * h;
   a_new_ = a_;
   x_new_.s = x_.s + h * g_;
+  x_new_.track_shift = x_mid_.track_shift = x_.track_shift;
   if (fresh_jacobian) {
     x_new_.q = x_.q + h * x_.v + h * h * a_;
     x_new_.v = x_.v + h * a_;
@@ -165,6 +166,16 @@ void GeneralizedAlphaIntegrator::Step() {
   ++steps_;
   x_.time = t0_ + static_cast<double>(steps_) * step();
   model_->CheckFinite(x_);
+}
+
+void GeneralizedAlphaIntegrator::ShiftTrack(int shifts) {
+  ShiftState(window_, shifts, x_, shift_scratch_);
+  ShiftCoordinates(window_, shifts, a_, shift_scratch_);
+  if (!window_.from_states.empty())
+    for (int k = 0; k < shifts; ++k) {
+      const VectorX g = g_;
+      for (size_t i = 0; i < window_.from_states.size(); ++i) g_[static_cast<Eigen::Index>(i)] = g[window_.from_states[i]];
+    }
 }
 
 IntegratorStatistics GeneralizedAlphaIntegrator::Statistics() const {

@@ -54,13 +54,27 @@ std::unique_ptr<Integrator> MakeIntegrator(std::shared_ptr<const Model> model,
                    "' is invalid: expected one of zhai, newmark, generalized_alpha, arkode, cvode");
 }
 
+void Integrator::SetTrackWindow(TrackWindow window) {
+  ValidateTrackWindow(*model_, window);
+  window_ = std::move(window);
+}
+
 void FixedStepIntegrator::AdvanceTo(double t_out, State& state) {
   const double h = step();
   const long target = std::lround((t_out - t0_) / h);
   if (std::abs(t0_ + static_cast<double>(target) * h - t_out) > 1e-6 * h)
     throw ModelError(InvalidField("integrator", name(), "output time", FormatNumber(t_out),
                                   "a whole number of steps of " + FormatNumber(h) + " s from the start"));
-  while (steps_ < target) Step();
+  while (steps_ < target) {
+    Step();
+    if (window_.enabled()) {
+      const int shifts = TrackShiftsDue(*model_, window_, current_state());
+      if (shifts > 0) {
+        ShiftTrack(shifts);
+        track_shifts_ += shifts;
+      }
+    }
+  }
   state = current_state();
 }
 

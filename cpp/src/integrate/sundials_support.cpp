@@ -62,6 +62,7 @@ void FirstOrderSystem::Pack(const State& state, N_Vector y) const {
 void FirstOrderSystem::Unpack(double t, N_Vector y, State& state) const {
   const double* d = N_VGetArrayPointer(y);
   state.time = t;
+  state.track_shift = track_shift_;
   state.q = Eigen::Map<const VectorX>(d, n_);
   state.v = Eigen::Map<const VectorX>(d + n_, n_);
   state.s = Eigen::Map<const VectorX>(d + 2 * n_, ns_);

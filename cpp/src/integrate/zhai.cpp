@@ -52,10 +52,21 @@ void ZhaiIntegrator::Step() {
   model_->CheckFinite(x_);
 }
 
+void ZhaiIntegrator::ShiftTrack(int shifts) {
+  ShiftState(window_, shifts, x_, shift_scratch_);
+  ShiftCoordinates(window_, shifts, a_prev_, shift_scratch_);
+  if (!window_.from_states.empty())
+    for (int k = 0; k < shifts; ++k) {
+      const VectorX g = g_prev_;
+      for (size_t i = 0; i < window_.from_states.size(); ++i) g_prev_[static_cast<Eigen::Index>(i)] = g[window_.from_states[i]];
+    }
+}
+
 IntegratorStatistics ZhaiIntegrator::Statistics() const {
   return {{"steps", static_cast<double>(steps_)},
           {"rhs_evaluations", static_cast<double>(evaluations_)},
           {"step_size", step()},
+          {"track_shifts", static_cast<double>(track_shifts_)},
           {"psi", options_.psi},
           {"phi", options_.phi}};
 }

@@ -10,7 +10,7 @@ void CalcMovingMarkerKinematics(const Model& model, const Marker& mk, const Stat
                                 MarkerKinematics& k) {
   const MovingMarker& mm = model.moving_markers()[static_cast<size_t>(mk.moving)];
   const Structure& s = model.structure(mm.structure);
-  const double x = mm.x0 + mm.speed * state.time;
+  const double x = mm.x0 + mm.speed * state.time - state.track_shift;
   LinePoint point;
   if (!s.LocateOnLine(x, point))
     throw ModelError("marker '" + mk.name + "': at t = " + FormatNumber(state.time) + " s it is at x = " +

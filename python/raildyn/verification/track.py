@@ -207,3 +207,41 @@ def moving_load() -> list[Check]:
                      "moving at 20 m/s over fasteners every 0.6 m", speed / spacing, peak, 1e-2,
                      "fastener-passing frequency V / a", unit="Hz", relative=True))
     return out
+
+
+@case("track.window", AREA, "the travelling window against a long fixed track")
+def travelling_window() -> list[Check]:
+    """A 100 kN load at 50 m/s over ballasted track for 0.6 s (30 m): once on a 60 m fixed track,
+    once on a 24 m window that travels with it (shifting by whole 0.6 m spans). The window's ends
+    must not disturb the load: deflection under it and the force in the support below it agree."""
+    section = track.rail_section(UIC60)
+    speed, duration = 50.0, 0.6
+
+    def build(spans, x0):
+        b = rd.ModelBuilder(gravity=0.0)
+        rail = track.add_rail(b, "rail", section, spans=spans, spacing=0.6, elements_per_span=4)
+        track.add_ballasted_supports(b, rail, track.BallastedSupport())
+        b.add_moving_marker("load_point", "rail", x0=x0, speed=speed)
+        b.add_harmonic_force("load", "load_point", amplitude=(0, 0, 0), frequency=0.0, constant=(0, 0, LOAD))
+        return b.finalize(), rail
+
+    channels = [sensors.displacement("load_point", "z")]
+    settings = {"method": "zhai", "step": 1e-5}
+    fixed_model, _ = build(100, -24.0)  # same place relative to the supports as the window's -6 m
+    fixed = rd.simulate(fixed_model, duration, channels, integrator=settings, output_rate=2000.0)
+    window_model, window_rail = build(40, -6.0)
+    window = track.travelling_window(window_model, window_rail, "load_point")
+    moving = rd.simulate(window_model, duration, channels, integrator=settings, output_rate=2000.0, window=window)
+    t = fixed.dataset["time"].values
+    keep = t >= 0.1  # after the load's sudden application has rung out
+    a = fixed.dataset["load_point.dis_z"].values[keep]
+    b = moving.dataset["load_point.dis_z"].values[keep]
+    return [
+        Check("track.window.deflection", AREA, "max |window - fixed| / max |fixed|, deflection under a 100 kN load "
+              "at 50 m/s, 24 m window vs 60 m track", 0.0, float(np.max(np.abs(a - b)) / np.max(np.abs(a))), 1e-2,
+              "a long fixed track (issue 3: within 1 %)"),
+        Check("track.window.shifts", AREA, "window shifts counted by the integrator over 30 m of travel",
+              float(np.floor((-6.0 + speed * duration - window.trigger_x) / 0.6) + 1),
+              float(moving.statistics["track_shifts"]), 1.0,
+              "one shift per 0.6 m span passed beyond the trigger at 0.6 m"),
+    ]

@@ -32,6 +32,7 @@ class GeneralizedAlphaIntegrator final : public FixedStepIntegrator {
  private:
   void Step() override;
   const State& current_state() const override { return x_; }
+  void ShiftTrack(int shifts) override;
   bool Newton(bool fresh_jacobian);
   void FactorizeIterationMatrix(const State& at);
   bool newmark_;

@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "raildyn/integrate/track_window.hpp"
 #include "raildyn/model/model.hpp"
 
 namespace raildyn {
@@ -59,11 +60,17 @@ class Integrator {
   /// the state becomes non-finite, SolverError when the solver fails.
   virtual void AdvanceTo(double t_out, State& state) = 0;
   virtual IntegratorStatistics Statistics() const = 0;
+  /// Lets the track travel with the vehicle (see track_window.hpp); validated against the model.
+  void SetTrackWindow(TrackWindow window);
+  long track_shifts() const { return track_shifts_; }
 
  protected:
   Integrator(std::shared_ptr<const Model> model, IntegratorOptions options);
   std::shared_ptr<const Model> model_;
   IntegratorOptions options_;
+  TrackWindow window_;
+  long track_shifts_ = 0;
+  VectorX shift_scratch_;
 };
 
 /// Base of the fixed-step methods: time is t0 + k h (no accumulation), and an output time must be
@@ -78,6 +85,8 @@ class FixedStepIntegrator : public Integrator {
   /// One step from current_state() at t0 + k h to t0 + (k + 1) h; increments steps_.
   virtual void Step() = 0;
   virtual const State& current_state() const = 0;
+  /// Relabels the integrator's state and history for `shifts` window shifts.
+  virtual void ShiftTrack(int shifts) = 0;
   double t0_ = 0.0;
   long steps_ = 0;
 };

@@ -67,6 +67,8 @@ class FirstOrderSystem {
   int JacobianNonZeros();
   int StaticJacobianNonZeros();
   State& scratch_state() { return x_; }
+  /// The track window's shift that every unpacked state carries (see track_window.hpp).
+  void set_track_shift(double shift) { track_shift_ = shift; }
 
  private:
   void CheckResult(double t, const VectorX& values, const char* what);
@@ -77,6 +79,7 @@ class FirstOrderSystem {
   Workspace ws_;
   std::exception_ptr pending_;
   long rhs_evaluations_ = 0, jacobian_evaluations_ = 0;
+  double track_shift_ = 0.0;
 };
 
 }  // namespace raildyn

@@ -22,6 +22,7 @@ class ZhaiIntegrator final : public FixedStepIntegrator {
  private:
   void Step() override;
   const State& current_state() const override { return x_; }
+  void ShiftTrack(int shifts) override;
   State x_;
   Workspace ws_;
   VectorX a_prev_, g_prev_;

@@ -11,6 +11,7 @@ struct State {
   VectorX q;  // generalised coordinates, Model::num_coordinates()
   VectorX v;  // generalised velocities dq/dt, Model::num_coordinates()
   VectorX s;  // internal states of force elements, Model::num_internal_states()
+  double track_shift = 0.0;  // distance the travelling track window has advanced [m]
 };
 
 }  // namespace raildyn
