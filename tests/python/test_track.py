@@ -152,3 +152,22 @@ def test_window_shift_relabels_rail_and_supports():
     assert src["rail.w[0]"] == "rail.w[2]" and src["rail.psi[3]"] == "rail.psi[5]"
     assert src["rail.w[6]"] == "rail.w[6]"  # the front period keeps its values
     assert src["rail_sleeper0.z"] == "rail_sleeper1.z" and src["rail_ballast3.z"] == "rail_ballast3.z"
+
+
+def test_receptance_point_and_transfer():
+    """Static limit of the receptance: at 0.1 Hz it equals the static deflection per newton, for the
+    point and a transfer position (equilibrium of the same model with a unit load)."""
+    b = rd.ModelBuilder(gravity=0.0)
+    rail = track.add_rail(b, "rail", track.rail_section("UIC60"), spans=30, spacing=0.6, elements_per_span=4)
+    track.add_fasteners(b, rail, track.FastenerParameters(60e6, 50e3))
+    model = b.finalize()
+    x = track.receptance(model, rail, 0.0, [0.0, 0.6], [0.1])
+    assert x.shape == (1, 2)
+    b = rd.ModelBuilder(gravity=0.0)
+    rail2 = track.add_rail(b, "rail", track.rail_section("UIC60"), spans=30, spacing=0.6, elements_per_span=4)
+    track.add_fasteners(b, rail2, track.FastenerParameters(60e6, 50e3))
+    b.add_structure_node_marker("p", "rail", rail2.node(rail2.nearest_node(0.0)))
+    b.add_harmonic_force("unit", "p", amplitude=(0, 0, 0), frequency=0.0, constant=(0, 0, 1.0))
+    static = rd.equilibrium(b.finalize())
+    for k, xr in enumerate((0.0, 0.6)):
+        assert x[0, k].real == pytest.approx(static[f"rail.w[{rail2.nearest_node(xr)}]"], rel=1e-4)

@@ -245,3 +245,27 @@ def travelling_window() -> list[Check]:
               float(moving.statistics["track_shifts"]), 1.0,
               "one shift per 0.6 m span passed beyond the trigger at 0.6 m"),
     ]
+
+
+@case("track.receptance", AREA, "rail-on-pad resonance in the point receptance")
+def rail_on_pad_resonance() -> list[Check]:
+    """Point receptance of UIC60 on fasteners (60 MN/m every 0.6 m, light pad damping 5 kN s/m):
+    its peak is the cut-on frequency of a beam on a Winkler foundation,
+    f0 = sqrt(k_p / (a rho A)) / (2 pi) = 204.8 Hz; discrete supports and the rail's shear and
+    rotary inertia shift it by about 1 % (tolerance 3 %)."""
+    section = track.rail_section(UIC60)
+    b = rd.ModelBuilder(gravity=0.0)
+    rail = track.add_rail(b, "rail", section, spans=60, spacing=0.6, elements_per_span=4)
+    track.add_fasteners(b, rail, track.FastenerParameters(60e6, 5e3))
+    model = b.finalize()
+    freqs = np.linspace(100.0, 400.0, 601)
+    f0 = float(np.sqrt(60e6 / 0.6 / section.mass_per_length) / (2 * np.pi))
+    out = []
+    for label, x in (("over_support", 0.0), ("mid_span", 0.3)):
+        x_response = track.receptance(model, rail, x, [x], freqs)[:, 0]
+        out.append(Check(f"track.receptance.rail_on_pad.{label}", AREA,
+                         f"frequency of the point-receptance peak, load {label.replace('_', ' ')}", f0,
+                         float(freqs[np.argmax(np.abs(x_response))]), 3e-2,
+                         "cut-on of a beam on a Winkler foundation, sqrt(k_p / (a rho A)) / (2 pi)", unit="Hz",
+                         relative=True))
+    return out
