@@ -171,11 +171,7 @@ void GeneralizedAlphaIntegrator::Step() {
 void GeneralizedAlphaIntegrator::ShiftTrack(int shifts) {
   ShiftState(window_, shifts, x_, shift_scratch_);
   ShiftCoordinates(window_, shifts, a_, shift_scratch_);
-  if (!window_.from_states.empty())
-    for (int k = 0; k < shifts; ++k) {
-      const VectorX g = g_;
-      for (size_t i = 0; i < window_.from_states.size(); ++i) g_[static_cast<Eigen::Index>(i)] = g[window_.from_states[i]];
-    }
+  ShiftInternalStates(window_, shifts, g_, shift_scratch_);
 }
 
 IntegratorStatistics GeneralizedAlphaIntegrator::Statistics() const {

@@ -44,15 +44,19 @@ void ShiftCoordinates(const TrackWindow& w, int shifts, VectorX& values, VectorX
   }
 }
 
+void ShiftInternalStates(const TrackWindow& w, int shifts, VectorX& values, VectorX& scratch) {
+  if (w.from_states.empty()) return;
+  for (int k = 0; k < shifts; ++k) {
+    scratch = values;
+    for (size_t i = 0; i < w.from_states.size(); ++i) values[static_cast<Eigen::Index>(i)] = scratch[w.from_states[i]];
+  }
+}
+
 void ShiftState(const TrackWindow& w, int shifts, State& state, VectorX& scratch) {
   if (shifts <= 0) return;
   ShiftCoordinates(w, shifts, state.q, scratch);
   ShiftCoordinates(w, shifts, state.v, scratch);
-  if (!w.from_states.empty())
-    for (int k = 0; k < shifts; ++k) {
-      scratch = state.s;
-      for (size_t i = 0; i < w.from_states.size(); ++i) state.s[static_cast<Eigen::Index>(i)] = scratch[w.from_states[i]];
-    }
+  ShiftInternalStates(w, shifts, state.s, scratch);
   state.track_shift += shifts * w.period;
 }
 

@@ -55,11 +55,7 @@ void ZhaiIntegrator::Step() {
 void ZhaiIntegrator::ShiftTrack(int shifts) {
   ShiftState(window_, shifts, x_, shift_scratch_);
   ShiftCoordinates(window_, shifts, a_prev_, shift_scratch_);
-  if (!window_.from_states.empty())
-    for (int k = 0; k < shifts; ++k) {
-      const VectorX g = g_prev_;
-      for (size_t i = 0; i < window_.from_states.size(); ++i) g_prev_[static_cast<Eigen::Index>(i)] = g[window_.from_states[i]];
-    }
+  ShiftInternalStates(window_, shifts, g_prev_, shift_scratch_);
 }
 
 IntegratorStatistics ZhaiIntegrator::Statistics() const {

@@ -26,6 +26,19 @@ void ModelBuilder::RequireUniqueName(const std::string& kind, const std::string&
                      ": expected a unique name");
 }
 
+const Structure& ModelBuilder::RequireStructure(const std::string& marker, StructureIndex structure) const {
+  if (!structure.is_valid() || structure.value() >= static_cast<int>(structures_.size()))
+    throw ModelError(InvalidField("marker", marker, "structure", std::to_string(structure.value()),
+                                  "the index of a structure of this builder"));
+  return structures_[static_cast<size_t>(structure.value())];
+}
+
+MarkerIndex ModelBuilder::PushMarker(Marker marker) {
+  kind_by_name_.emplace(marker.name, "marker");
+  markers_.push_back(std::move(marker));
+  return MarkerIndex(num_markers() - 1);
+}
+
 void ModelBuilder::RequireBody(const std::string& marker, BodyIndex body) const {
   if (!body.is_valid() || body.value() >= num_bodies())
     throw ModelError(InvalidField("marker", marker, "body", std::to_string(body.value()),
@@ -52,29 +65,21 @@ MarkerIndex ModelBuilder::AddStructureNodeMarker(const std::string& name, Struct
                                                  const std::string& node) {
   RequireOpen();
   RequireUniqueName("marker", name);
-  if (!structure.is_valid() || structure.value() >= static_cast<int>(structures_.size()))
-    throw ModelError(InvalidField("marker", name, "structure", std::to_string(structure.value()),
-                                  "the index of a structure of this builder"));
-  const Structure& s = structures_[static_cast<size_t>(structure.value())];
+  const Structure& s = RequireStructure(name, structure);
   Marker m;
   m.name = name;
   m.structure = structure;
   m.structure_node = s.FindNode(node);
   m.position = s.nodes()[static_cast<size_t>(m.structure_node)].position;
   m.offset = m.position;
-  kind_by_name_.emplace(name, "marker");
-  markers_.push_back(m);
-  return MarkerIndex(num_markers() - 1);
+  return PushMarker(std::move(m));
 }
 
 MarkerIndex ModelBuilder::AddMovingMarker(const std::string& name, StructureIndex structure, double x0,
                                           double speed) {
   RequireOpen();
   RequireUniqueName("marker", name);
-  if (!structure.is_valid() || structure.value() >= static_cast<int>(structures_.size()))
-    throw ModelError(InvalidField("marker", name, "structure", std::to_string(structure.value()),
-                                  "the index of a structure of this builder"));
-  const Structure& s = structures_[static_cast<size_t>(structure.value())];
+  const Structure& s = RequireStructure(name, structure);
   if (!s.has_line())
     throw ModelError(InvalidField("marker", name, "structure", "'" + s.name() + "'",
                                   "a structure with a beam line (a rail) to move along"));
@@ -93,9 +98,7 @@ MarkerIndex ModelBuilder::AddMovingMarker(const std::string& name, StructureInde
   m.position = Vector3(x0, 0.0, 0.0);
   m.offset = m.position;
   moving_markers_.push_back({MarkerIndex(num_markers()), structure, x0, speed});
-  kind_by_name_.emplace(name, "marker");
-  markers_.push_back(m);
-  return MarkerIndex(num_markers() - 1);
+  return PushMarker(std::move(m));
 }
 
 MarkerIndex ModelBuilder::AddMarker(const std::string& name, BodyIndex body, const Vector3& offset) {
@@ -109,9 +112,7 @@ MarkerIndex ModelBuilder::AddMarker(const std::string& name, BodyIndex body, con
   m.body = body;
   m.offset = offset;
   m.position = bodies_[static_cast<size_t>(body.value())].position() + offset;
-  kind_by_name_.emplace(name, "marker");
-  markers_.push_back(m);
-  return MarkerIndex(num_markers() - 1);
+  return PushMarker(std::move(m));
 }
 
 MarkerIndex ModelBuilder::AddNodeMarker(const std::string& name, BodyIndex body, const std::string& node) {
@@ -125,9 +126,7 @@ MarkerIndex ModelBuilder::AddNodeMarker(const std::string& name, BodyIndex body,
   m.node = b.FindNode(node);
   m.offset = b.modal().nodes[static_cast<size_t>(m.node)].position;
   m.position = b.position() + m.offset;
-  kind_by_name_.emplace(name, "marker");
-  markers_.push_back(m);
-  return MarkerIndex(num_markers() - 1);
+  return PushMarker(std::move(m));
 }
 
 MarkerIndex ModelBuilder::AddGroundMarker(const std::string& name, const Vector3& position) {
@@ -139,9 +138,7 @@ MarkerIndex ModelBuilder::AddGroundMarker(const std::string& name, const Vector3
   m.name = name;
   m.position = position;
   m.offset = position;
-  kind_by_name_.emplace(name, "marker");
-  markers_.push_back(m);
-  return MarkerIndex(num_markers() - 1);
+  return PushMarker(std::move(m));
 }
 
 ForceElementIndex ModelBuilder::AddForceElement(std::shared_ptr<const ForceElement> element) {

@@ -29,6 +29,8 @@ void ValidateTrackWindow(const Model& model, const TrackWindow& window);
 int TrackShiftsDue(const Model& model, const TrackWindow& window, const State& state);
 /// Applies `shifts` shifts to a vector laid out as q (or v, or an acceleration).
 void ShiftCoordinates(const TrackWindow& window, int shifts, VectorX& values, VectorX& scratch);
+/// Applies `shifts` shifts to a vector laid out as s (or ds/dt).
+void ShiftInternalStates(const TrackWindow& window, int shifts, VectorX& values, VectorX& scratch);
 /// Applies `shifts` shifts to the whole state (q, v, s, track_shift).
 void ShiftState(const TrackWindow& window, int shifts, State& state, VectorX& scratch);
 

@@ -41,6 +41,8 @@ class ModelBuilder {
   void RequireOpen() const;
   void RequireUniqueName(const std::string& kind, const std::string& name) const;
   void RequireBody(const std::string& marker, BodyIndex body) const;
+  const Structure& RequireStructure(const std::string& marker, StructureIndex structure) const;
+  MarkerIndex PushMarker(Marker marker);
   double gravity_;
   bool finalized_ = false;
   std::vector<Body> bodies_;
