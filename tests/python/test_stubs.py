@@ -1,5 +1,5 @@
 """The .pyi stub of the compiled module lists exactly its public names (regenerate with
-`pybind11-stubgen raildyn._core -o /tmp/stubs` after changing the bindings)."""
+`pybind11-stubgen raildyn._core -o OUTDIR` and copy OUTDIR/raildyn/_core.pyi after changing the bindings)."""
 
 import ast
 from pathlib import Path
