@@ -24,3 +24,14 @@ def test_absorber_study(tmp_path):
     # time-domain steady state against seed 002 eq. (5) at lambda = 1, xi = 0.2 (2e-3 relative)
     assert out["time_domain_at_lambda_1"] == pytest.approx(
         float(samples.absorber_response(samples.AbsorberParameters(xi=0.2), 1.0)), rel=2e-3)
+
+
+def test_track_moving_load(tmp_path):
+    study = _load("track_moving_load")
+    out = study.main(tmp_path / "track.png", distance=8.0)
+    assert (tmp_path / "track.png").stat().st_size > 20000
+    # The ballasted track is softer than direct fastening on a rigid base: series layers (Zhai 2004
+    # values) give 34 MN/m per support against 60 MN/m, so the load deflects it more.
+    assert out["ballasted"]["mean_deflection_mm"] > out["fastened"]["mean_deflection_mm"] > 0.3
+    # the load starts at -3 m and shifts the window each 0.6 m past +0.6 m: floor(4.4 / 0.6) + 1 = 8
+    assert out["fastened"]["window_shifts"] in (7.0, 8.0)

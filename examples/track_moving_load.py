@@ -1,0 +1,76 @@
+"""A 100 kN wheel load at 350 km/h over UIC60 rail, on direct fastening and on Zhai's ballasted
+track, in a travelling 24 m window (issue 3, first slices): deflection under the load, the force in
+the support under the window centre, and the point receptance of both tracks.
+
+    python3 examples/track_moving_load.py [--distance 60] [--out track_moving_load.png]
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+import raildyn as rd
+from raildyn import sensors, track
+
+SPEED = 350 / 3.6  # m/s
+LOAD = 1e5  # N
+
+
+def build(kind: str, moving_load: bool = True):
+    b = rd.ModelBuilder(gravity=0.0)
+    rail = track.add_rail(b, "rail", track.rail_section("UIC60"), spans=40, spacing=0.6, elements_per_span=4)
+    if kind == "ballasted":
+        support = track.add_ballasted_supports(b, rail, track.BallastedSupport())["pad"][20]
+    else:
+        support = track.add_fasteners(b, rail, track.FastenerParameters(60e6, 50e3))[20]
+    if moving_load:
+        b.add_moving_marker("wheel", "rail", x0=-3.0, speed=SPEED)
+        b.add_harmonic_force("wheel_load", "wheel", amplitude=(0, 0, 0), frequency=0.0, constant=(0, 0, LOAD))
+    return b.finalize(), rail, support
+
+
+def main(out: Path, distance: float = 60.0) -> dict:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.5), constrained_layout=True)
+    summary = {}
+    for kind in ("fastened", "ballasted"):
+        model, rail, support = build(kind)
+        window = track.travelling_window(model, rail, "wheel")
+        r = rd.simulate(model, distance / SPEED, [sensors.displacement("wheel", "z"), sensors.force(support, "fz")],
+                        integrator={"method": "zhai", "step": 1e-5}, output_rate=5000.0, window=window)
+        ds = r.dataset
+        t = ds["time"].values
+        axes[0].plot(t * SPEED, 1e3 * ds["wheel.dis_z"].values, label=kind)
+        axes[1].plot(t * SPEED, ds[f"{support}.fz"].values / 1e3, label=kind)
+        freqs = np.linspace(20, 1500, 741)
+        still, still_rail, _ = build(kind, moving_load=False)  # linearisation needs fixed markers
+        x = track.receptance(still, still_rail, 0.3, [0.3], freqs)[:, 0]
+        axes[2].semilogy(freqs, np.abs(x), label=kind)
+        late = t > 0.5 * t[-1]
+        summary[kind] = {"mean_deflection_mm": float(1e3 * ds["wheel.dis_z"].values[late].mean()),
+                         "window_shifts": r.statistics["track_shifts"], "real_time_factor": r.real_time_factor}
+    axes[0].set(xlabel="distance travelled [m]", ylabel="deflection under the load [mm]",
+                title="100 kN at 350 km/h, travelling window")
+    axes[1].set(xlabel="distance travelled [m]", ylabel="force [kN]",
+                title="support at the window centre (moves with the load)")
+    axes[2].set(xlabel="frequency [Hz]", ylabel="|receptance| [m/N]", title="point receptance, mid-span")
+    for ax in axes:
+        ax.legend()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return summary
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--distance", type=float, default=60.0)
+    parser.add_argument("--out", type=Path, default=Path("track_moving_load.png"))
+    args = parser.parse_args()
+    print(main(args.out, args.distance))
