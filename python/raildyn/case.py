@@ -10,7 +10,7 @@ from __future__ import annotations
 import copy
 import os
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -257,9 +257,12 @@ class BuiltCase:
     model: Any
     window: Any
     sensors: list
-    start: Any
+    start: Any  #: the static equilibrium of car and track at t = 0
     vehicle: Any
     track: Any
+    #: the start's solve: iterations, newton_steps, pseudo_transient_steps, bounded_steps,
+    #: continuation_stages, ... (raildyn.analysis.EquilibriumSolution.statistics)
+    equilibrium: dict = field(default_factory=dict)
 
 
 def _problem(e: dict) -> str:
@@ -289,7 +292,8 @@ def _build(case: Case) -> BuiltCase:
     from raildyn import contact, track, vehicle
     from raildyn.contact.geometry import WheelsetOnTrack
     from raildyn.vehicle import loads
-    from raildyn.vehicle.assemble import contact_setup, static_equilibrium
+    from raildyn.analysis import solve_equilibrium
+    from raildyn.vehicle.assemble import contact_setup
 
     p = case.vehicle_parameters()
     pr = case.profiles
@@ -312,9 +316,8 @@ def _build(case: Case) -> BuiltCase:
         start_x = trigger - period
     rough = _irregularity(case, p, start_x)
 
-    def assemble(kind: str, loads_at: dict[str, tuple[float, float]] | None = None):
-        """The model on track `kind`; with `loads_at` {rail name: [(x, Q), ...]} the track alone
-        under those point loads at its nearest nodes (for the static pre-deflection)."""
+    def assemble(kind: str):
+        """The model on track `kind`."""
         b = rd.ModelBuilder()
         built_track, window_args = None, {}
         if kind == "rigid":
@@ -338,14 +341,6 @@ def _build(case: Case) -> BuiltCase:
                 rails.append(rail)
             built_track = rails
             window_args = {"trigger_x": trigger}
-        if loads_at is not None:
-            for rail in rails:
-                for k, (x, q) in enumerate(loads_at[rail.name]):
-                    marker = b.add_structure_node_marker(f"{rail.name}_load_{k}", rail.name,
-                                                         rail.node(rail.nearest_node(x)))
-                    b.add_harmonic_force(f"{rail.name}_wheel_{k}", marker, amplitude=(0, 0, 0), frequency=0.0,
-                                         constant=(0.0, 0.0, q))
-            return b.finalize(), None, rails, built_track, window_args
         x0 = start_x - vehicle.wheelset_positions(p)[0]
         car = vehicle.add_vehicle(b, p, rails, setup, table, speed=speed, x0=x0, law=pr.law, friction=pr.friction,
                                   two_point=pr.two_point, irregularity=rough)
@@ -362,21 +357,14 @@ def _build(case: Case) -> BuiltCase:
     window = None
     if case.track.kind != "rigid":
         window = track.travelling_window(model, rails, car.first_contact_marker, **window_args)
-    # the static state on rigid track (the equilibrium cannot take moving rail points) ...
-    if case.track.kind == "rigid":
-        start = static_equilibrium(model, car)
-    else:
-        rigid_model, rigid_car, *_ = assemble("rigid")
-        static = static_equilibrium(rigid_model, rigid_car)
-        start = model.state()
-        for name in rigid_model.coordinate_names + rigid_model.internal_state_names:
-            start[name] = static[name]
-        _settle_track(model, car, rails, start, rigid_model, static, lambda q: assemble(case.track.kind, q)[0])
+    # the car and the track settle together: the static equilibrium at t = 0, the rail points
+    # under the wheels where they are then (docs/cases.md, "Starting state")
+    settled = solve_equilibrium(model, held=car.held_coordinates)
     sensors = standard_sensors(model, car, case, built_track) if case.outputs.standard else []
     sensors += [_sensor(s) for s in case.outputs.channels]
     if not sensors:
         raise ModelError("case: field 'outputs' gives no channel: expected 'standard: true' or some 'channels'")
-    return BuiltCase(model, window, sensors, start, car, built_track)
+    return BuiltCase(model, window, sensors, settled.state, car, built_track, settled.statistics)
 
 
 def _irregularity(case: Case, p, start_x: float):
@@ -396,55 +384,6 @@ def _irregularity(case: Case, p, start_x: float):
     length = max(case.run.distance + (xs[0] - xs[-1]) + 10.0, 2.0 * spec.band[1])
     return irregularity.synthesize(spec.spectrum, length, step=spec.step, band=tuple(spec.band), seed=spec.seed,
                                    start=first)
-
-
-def _settle_track(model, car, rails, start, rigid_model, static, track_under) -> None:
-    """... then the track's static deflection under those wheel loads (the track alone, each
-    wheel's static load Q at the rail node nearest to it), and the car lowered by the
-    deflection under its wheels, so the run starts close to rest on the flexible track."""
-    import raildyn as rd
-    from raildyn import sensors
-    from raildyn.analysis import equilibrium
-
-    r = rd.simulate(rigid_model, 0.0, [sensors.force(c, "Q") for c in car.contacts], initial_state=static)
-    q = {c: float(r.dataset[f"{c}.Q"].values[0]) for c in car.contacts}
-    by_side = {"right": rails[1].name, "left": rails[0].name}
-    loads_at = {rail.name: [] for rail in rails}
-    for w, x in enumerate(car.wheelset_x, start=1):
-        for side, rail in by_side.items():
-            total = sum(v for c, v in q.items() if c.startswith(f"contact_{w}_{side}"))
-            loads_at[rail].append((x, total))
-    alone = track_under(loads_at)
-    settled = equilibrium(alone)
-    for name in alone.coordinate_names:
-        start[name] = settled[name]
-    r = rd.simulate(model, 0.0, [sensors.displacement(pt, "z") for pt in car.rail_points], initial_state=start)
-    sink = {pt: float(r.dataset[f"{pt}.dis_z"].values[0]) for pt in car.rail_points}
-    half = 0.5 * abs(rails[1].y - rails[0].y)
-    drops, tilts = [], []
-    for w, body in enumerate(car.wheelsets, start=1):
-        right, left = sink[f"rail_point_{w}_right"], sink[f"rail_point_{w}_left"]
-        drops.append(0.5 * (right + left))
-        tilts.append((right - left) / (2 * half))  # roll: right side down for phi > 0
-        start[f"{body}.z"] += drops[-1]
-        start[f"{body}.roll"] += tilts[-1]
-        for box in car.axle_boxes:
-            if box.startswith(f"axle_box_{w}_"):
-                start[f"{box}.z"] += drops[-1] + tilts[-1] * (half if box.endswith("right") else -half)
-    xs = car.wheelset_x
-    bogie_drop = []
-    for k, bogie in enumerate(car.bogies):
-        i, j = 2 * k, 2 * k + 1
-        bogie_drop.append(0.5 * (drops[i] + drops[j]))
-        start[f"{bogie}.z"] += bogie_drop[-1]
-        start[f"{bogie}.roll"] += 0.5 * (tilts[i] + tilts[j])
-        start[f"{bogie}.pitch"] += -(drops[i] - drops[j]) / (xs[i] - xs[j])  # pitch: nose up for > 0 (z down)
-    for body in [car.carbody] + car.equipment:
-        start[f"{body}.z"] += float(np.mean(bogie_drop))
-        start[f"{body}.roll"] += float(np.mean(tilts))
-    pitch = -(bogie_drop[0] - bogie_drop[1]) / (0.5 * (xs[0] + xs[1]) - 0.5 * (xs[2] + xs[3]))
-    for body in [car.carbody] + car.equipment:
-        start[f"{body}.pitch"] += pitch
 
 
 def window_trigger(p, window_length: float, period: float) -> float:

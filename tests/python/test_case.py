@@ -90,11 +90,14 @@ def test_run_on_rigid_track_writes_the_case_and_starts_at_rest(tmp_path):
 
 
 def test_run_on_slab_track_starts_settled(tmp_path):
-    """1 m on slab track: the track starts deflected under the car's static wheel loads and the
-    car lowered onto it, so the wheel loads start within 15 % of static (without the settling
-    the leading wheel unloaded to 5 % of its static load at once)."""
+    """1 m on slab track: car and track start in their common static equilibrium, so at t = 0
+    the wheel loads carry the weight (statics, 1e-6) and over the metre they stay within 15 % of
+    the rigid-track static loads (the sleeper-passing response; without the settling the
+    leading wheel unloaded to 5 % of its static load at once)."""
     case = _short(_flagship(), "slab", 1.0)
     ds = run_case(case).dataset
+    total = sum(ds[n].values[0] for n in ds.data_vars if n.endswith(".Q"))
+    assert total == pytest.approx(case.vehicle_parameters().mass * 9.81, rel=1e-6)
     rigid = _short(_flagship()).build()
     static = rd.simulate(rigid.model, 0.0, [s for s in rigid.sensors if s.name.endswith(".Q")
                                              and "_second" not in s.name],

@@ -68,7 +68,9 @@ class Vehicle:
 
 
 def static_equilibrium(model: Model, vehicle: Vehicle, state: State | None = None) -> State:
-    """The vehicle at rest under gravity and its static loads (Vehicle.held_coordinates held)."""
+    """The vehicle at rest under gravity and its static loads (Vehicle.held_coordinates held), on
+    any track: on a flexible one the rail points are frozen where they are at the state's time and
+    the track settles with the car (docs/engine.md, "Static equilibrium")."""
     return equilibrium(model, state, held=vehicle.held_coordinates)
 
 

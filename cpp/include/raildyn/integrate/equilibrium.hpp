@@ -9,17 +9,24 @@
 /// Method "newton": Newton's method with the sparse static Jacobian J = dR/dz =
 /// [[-K, Fs], [Gq, Gs]] (sparse LU), every step
 ///   1. bounded so that every element stays inside its range (ForceElement::CalcStepLimit: a
-///      wheel-rail contact inside its contact table): z + lambda dz, lambda <= the smallest limit;
-///   2. with a backtracking line search on max |R_i| (a trial the model refuses counts as worse);
+///      wheel-rail contact inside its contact table, its wheel's height changing by at most
+///      2 mm): z + lambda dz, lambda <= the smallest limit;
+///   2. with a backtracking line search on max |R_i| that takes only a lower residual (a trial
+///      the model refuses counts as worse; a step the bounds cut below 1e-3 of itself is not
+///      taken: it points along a nearly free motion);
 ///   3. when Newton stalls (a singular J, e.g. a wheelset lifted off both rails; a step that no
 ///      backtracking makes better), pseudo-transient continuation (Kelley and Keyes, SIAM J.
 ///      Numer. Anal. 35 (1998) 508-523): (J - S(tau)) dz = -R with S = diag(m_i / tau^2) on the
 ///      coordinates (m_i: the mass matrix's diagonal) and diag(1 / tau) on the internal states:
-///      a damped implicit step of the motion M q'' = f, so a free motion falls a bounded
-///      distance g tau^2 instead of an infinite one; tau grows by the residual's ratio
-///      ("switched evolution relaxation", tau_k+1 = tau_k |R_k| / |R_k+1|, Mulder and van Leer
-///      1985) until the step is Newton's again.
-/// Method "kinsol": SUNDIALS KINSOL (line search, KLU) without the bounds and the continuation.
+///      an implicit step of the motion M q'' = f from rest, so a free motion falls a bounded
+///      distance g tau^2 instead of an infinite one. Its steps are taken as they are (bounded);
+///      tau starts at tau0, follows the residual's ratio ("switched evolution relaxation",
+///      tau_k+1 = tau_k |R_k| / |R_k+1|, Mulder and van Leer 1985) clamped to [0.2, 10] and at
+///      least doubling while the residual does not rise, shrinks as sqrt(f) after a step the
+///      bounds cut to a fraction f and by 10 after a refused one; beyond 1e4 tau0 the step is
+///      Newton's again.
+/// Continuation from the smooth track (EquilibriumOptions::continuation). Method "kinsol":
+/// SUNDIALS KINSOL (line search, KLU) without the bounds and the continuations.
 ///
 /// Before solving, every element checks the start (ForceElement::CheckStaticStart): a start
 /// outside an element's range (a shift beyond a contact table) or with no wheel on its rail is
@@ -41,10 +48,13 @@ struct EquilibriumOptions {
   /// static stiffness); their residual, the force that would hold them, is left unbalanced.
   /// Only with method "newton".
   std::vector<int> held;
-  /// Continuation from the smooth track (newton only; kinsol ignores it): when the track irregularity changes the
-  /// residual, solve with it scaled by 0 first (the start is checked there), then ramp it to 1,
+  /// Continuation from the smooth track (newton only; kinsol ignores it). The contacts read the
+  /// irregularity times a scale lambda (Workspace::irregularity_scale). When the start does not
+  /// sit on the irregular track (a wheel off its rail, a shift beyond a table) but does on the
+  /// smooth one, solve at lambda = 0 first (the start is checked there), then ramp lambda to 1,
   /// each stage from the tangent predictor z - J^-1 dR/dlambda dlambda, a failed stage retried
-  /// at half the increment (down to 1/16, at most 8 retries).
+  /// at half the increment (down to 1/16, at most 8 retries); otherwise solve at lambda = 1 and
+  /// ramp only if that fails.
   bool continuation = true;
   /// First pseudo-time step tau0 of the pseudo-transient continuation [s] (newton only).
   double pseudo_time_step = 0.01;
