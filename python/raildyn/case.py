@@ -293,7 +293,7 @@ def _build(case: Case) -> BuiltCase:
     from raildyn.contact.geometry import WheelsetOnTrack
     from raildyn.vehicle import loads
     from raildyn.analysis import solve_equilibrium
-    from raildyn.vehicle.assemble import contact_setup
+    from raildyn.vehicle.assemble import contact_setup, seated_state
 
     p = case.vehicle_parameters()
     pr = case.profiles
@@ -359,7 +359,7 @@ def _build(case: Case) -> BuiltCase:
         window = track.travelling_window(model, rails, car.first_contact_marker, **window_args)
     # the car and the track settle together: the static equilibrium at t = 0, the rail points
     # under the wheels where they are then (docs/cases.md, "Starting state")
-    settled = solve_equilibrium(model, held=car.held_coordinates)
+    settled = solve_equilibrium(model, seated_state(model, car), held=car.held_coordinates)
     sensors = standard_sensors(model, car, case, built_track) if case.outputs.standard else []
     sensors += [_sensor(s) for s in case.outputs.channels]
     if not sensors:

@@ -1,11 +1,14 @@
 """Contact, first slice (docs/contact.md): profile readers and builders, Hertz and the equivalent
 conicity from Python. The benchmark comparisons are in the verification manual (area contact)."""
 
+from importlib import resources
+
 import numpy as np
 import pytest
 
 import raildyn as rd
 from raildyn import contact, sensors, track
+from raildyn.contact import exact
 from raildyn.verification.contact import library_file
 
 
@@ -70,19 +73,48 @@ def test_profile_file_size_is_bounded(tmp_path, monkeypatch):
 
 
 def test_rail_60e1_and_inclination():
-    """The 60E1 head is symmetric with its top at u = 0; inclined 1:40 its top moves toward the
-    gauge side by about R300 x alpha = 7.5 mm and the field side drops."""
+    """The 60E1 head is symmetric with its top at u = 0. Inclined 1:40 toward the track centre its
+    gauge side goes down and its field side up: the former top (the head's centre line) now lies
+    R300 sin(alpha) = 7.5 mm on the gauge side of the new top, and at 20 mm either side of it the
+    field side is higher by 2 x 20 mm x sin(alpha) = 1 mm (closed form; the crown is symmetric)."""
     r = contact.rail_60e1()
     assert r.z.min() == 0.0 and np.allclose(r.height(0.02), r.height(-0.02))
     assert r.height(0.010228) == pytest.approx(300e-3 - np.sqrt(0.3**2 - 0.010228**2), abs=1e-7)
     c = contact.inclined(r, 1 / 40)
-    # the new top is where the crown's normal is vertical, 0.3 m x sin(alpha) on the gauge side of
-    # the head centre; about the centre the field side now lies lower than the gauge side
-    centre = 0.3 * np.sin(np.arctan(1 / 40))
-    assert centre == pytest.approx(0.0075, rel=1e-3)
-    assert c.height(centre + 0.02) - c.height(centre - 0.02) == pytest.approx(0.04 / 40, rel=0.02)
+    alpha = np.arctan(1 / 40)
+    centre = -0.3 * np.sin(alpha)  # the former top, relative to the new top (u toward the field side)
+    assert centre == pytest.approx(-0.0075, rel=1e-3)
+    assert c.height(centre) == pytest.approx(0.3 * (1 - np.cos(alpha)), abs=2e-7)
+    gauge_side, field_side = c.height(centre - 0.02 * np.cos(alpha)), c.height(centre + 0.02 * np.cos(alpha))
+    assert gauge_side - field_side == pytest.approx(0.04 * np.sin(alpha), rel=0.02)
     with pytest.raises(rd.ModelError, match="inclination"):
         contact.inclined(r, 0.5)
+
+
+def test_contact_geometry_refuses_a_mirrored_rail_or_wheel():
+    """A rail whose gauge face is on the field side (a mirrored profile) or a wheel whose flange is
+    there makes the geometry silently wrong; both are refused with what is wrong and how to read
+    the file. The benchmark's SIMPACK rail (+y to the field side) is accepted as it is; its
+    MiniProf twin (x to the gauge side) only with mirror=True."""
+    from raildyn.contact import geometry
+
+    rail = contact.inclined(contact.rail_60e1(), 1 / 40)
+    _, _, offset = contact.rail_facing(rail)
+    assert offset == pytest.approx(0.007, abs=5e-4)  # the highest point on the field side of the head's centre
+    with pytest.raises(rd.ModelError, match=r"field 'rail_right'.*on the gauge side of the head's centre.*mirrored"):
+        geometry.WheelsetOnTrack(contact.s1002(), contact.mirrored(rail))
+    with pytest.raises(rd.ModelError, match=r"field 'wheel_right'.*flange tip.*on the field side.*mirror=True"):
+        geometry.WheelsetOnTrack(contact.mirrored(contact.s1002()), rail)
+    geometry.WheelsetOnTrack(contact.s1002(), contact.rail_60e1())  # upright and symmetric: either way is right
+    with resources.as_file(library_file("profiles", "MBench_UIC60_v3.prr")) as path:
+        geometry.WheelsetOnTrack(contact.s1002(), contact.read_profile(path))
+    with resources.as_file(library_file("profiles", "MBench_UIC60_v3.ban")) as path:
+        with pytest.raises(rd.ModelError, match="mirrored"):
+            geometry.WheelsetOnTrack(contact.s1002(), contact.read_profile(path))
+        twin = contact.read_profile(path, mirror=True)
+    with resources.as_file(library_file("profiles", "MBench_UIC60_v3.prr")) as path:
+        prr = contact.read_profile(path)
+    assert np.interp(prr.u[::7], twin.u, twin.z) == pytest.approx(prr.z[::7], abs=1e-9)
 
 
 def test_conical_wheel():
@@ -132,18 +164,20 @@ def _s1002_on_60e1():
 
 
 def test_conical_wheels_on_a_round_rail_head():
-    """Cones tan(gamma) = 0.05 on 60E1 at 1:40 touch the R80 arc. The contact sits where the rail's
-    slope equals the wheel's; the wheelset's roll phi = -dr / (2 e) tilts the wheels, moving the
-    contact by R_r phi on the rail and (R_r + r0) phi on the wheel, so that (first order)
-    dr / (2 y) = tan(gamma) / (1 - tan(gamma) (R_r + r0) / e): 0.05187 (tolerance 0.5 %), not
-    Klingel's bare 0.05; the contact angle is gamma."""
+    """Cones tan(gamma) = 0.05 on 60E1 at 1:40 touch the R300 crown (the rail's slope matches the
+    cone's 0.05 where the crown, turned by 0.025, slopes by 0.025: 7.5 mm from its centre, inside
+    the crown's 10.2 mm). The contact sits where the rail's slope equals the wheel's; the wheelset's
+    roll phi = -dr / (2 e) tilts the wheels, moving the contact by R_r phi on the rail and
+    (R_r + r0) phi on the wheel, so that (first order) dr / (2 y) = tan(gamma) / (1 - tan(gamma)
+    (R_r + r0) / e): 0.05267 (tolerance 0.5 %), not Klingel's bare 0.05; the contact angle is
+    gamma."""
     from raildyn.contact import geometry
 
     setup = geometry.WheelsetOnTrack(contact.conical_wheel(0.05), contact.inclined(contact.rail_60e1(), 1 / 40))
     y = np.array([-3e-3, -1e-3, 1e-3, 3e-3])
     table = geometry.contact_table(setup, y)
     rail_radius = 1 / table.right.rail_curvature
-    assert rail_radius == pytest.approx(0.080, rel=1e-3)  # the R80 arc
+    assert rail_radius == pytest.approx(0.300, rel=1e-3)  # the R300 crown
     e, r0 = setup.taping_half_distance, setup.radius_right
     expected = 0.05 / (1 - 0.05 * (rail_radius + r0) / e)
     assert table.radius_difference / (2 * y) == pytest.approx(expected, rel=5e-3)
@@ -186,15 +220,85 @@ def test_creep_force_from_python_signs_and_errors():
         contact.kalker_coefficients(20.0)
 
 
+def test_polach_spin_dominated_lateral_force_has_the_sign_of_the_exact_theory():
+    """CONTACT's exact-theory run examples/fastsim.ref_out case 1 (a = 8, b = 4 mm, N = 82 kN,
+    eta = -6.25e-4, phi = 0.625 1/m, mu = 0.3): Fy = -14.94 kN, the spin beats the lateral
+    creepage. Polach with spin has that sign and is within its 15 % (docs/contact.md); Polach
+    without spin (the old law, spin ignored) pushes the other way."""
+    case = dict(a=8e-3, b=4e-3, normal_force=82e3, eta=-6.25e-4, friction=0.3, shear_modulus=82e9, poisson=0.28)
+    with_spin = contact.creep_force("polach", **case, phi=0.625).fy
+    without_spin = contact.creep_force("polach", **case, phi=0.0).fy
+    assert without_spin > 0 > with_spin
+    assert with_spin == pytest.approx(-14940.0, rel=0.15)
+    # the same in mid-curve on a circle, against raildyn's exact solver
+    c11, c22, c23 = contact.kalker_coefficients(1.0, 0.28)
+    scale = 3 * 0.3 * 80e3 / (82e9 * 25e-6)
+    spin_case = dict(a=5e-3, b=5e-3, normal_force=80e3, eta=-0.15 * scale / c22, phi=0.5 * scale / (5e-3 * c23))
+    exact_fy = exact.solve(**spin_case).fy
+    assert exact_fy < 0 and contact.creep_force("polach", **spin_case).fy < 0
+
+
+@pytest.mark.parametrize("law", contact.LAWS)
+def test_creep_forces_oppose_each_creepage(law):
+    """Forces of the rail on the wheel oppose the creepage (Kalker's signs: Fx = -G a b C11 xi,
+    Fy = -G a b C22 eta - G (ab)^1.5 C23 phi), for every law and the exact solver, both signs."""
+    patch = dict(a=6e-3, b=4e-3, normal_force=80e3)
+    for sign in (1.0, -1.0):
+        for creep, axis in ((dict(xi=sign * 2e-4), "fx"), (dict(eta=sign * 2e-4), "fy"), (dict(phi=sign * 0.2), "fy")):
+            f = contact.creep_force(law, **patch, **creep)
+            assert np.sign(getattr(f, axis)) == -sign, (law, creep, f)
+            e = exact.solve(**patch, **creep, elements=100)
+            assert np.sign(getattr(e, axis)) == -sign, (creep, e)
+        # the spin moment opposes the spin (exact theory and FASTSIM)
+        assert np.sign(exact.solve(**patch, phi=sign * 0.2, elements=100).mz) == -sign
+    assert np.sign(contact.creep_force("fastsim", **patch, phi=0.2).mz) == -1.0
+
+
+def test_polach_force_is_continuous_as_spin_goes_to_zero():
+    """Polach's resultant creepage switches between eta + phi a and eta where |eta + phi a| = |eta|;
+    the force is continuous there and at phi = 0 (from both sides), and its spin part vanishes
+    linearly with phi."""
+    patch = dict(a=6e-3, b=4e-3, normal_force=80e3)
+    base = dict(xi=3e-4, eta=4e-4)
+    f0 = contact.creep_force("polach", **patch, **base)
+    scale = 0.3 * 80e3
+    for phi in (1e-7, -1e-7, 1e-5, -1e-5):
+        f = contact.creep_force("polach", **patch, **base, phi=phi)
+        assert abs(f.fx - f0.fx) < 1e-3 * scale * abs(phi) / 1e-5 + 1e-9 * scale
+        assert abs(f.fy - f0.fy) < 1e-2 * scale * abs(phi) / 1e-5 + 1e-9 * scale
+    switch = -2 * base["eta"] / patch["a"]  # phi a = -2 eta: |eta + phi a| = |eta|
+    below = contact.creep_force("polach", **patch, **base, phi=switch * (1 - 1e-9))
+    above = contact.creep_force("polach", **patch, **base, phi=switch * (1 + 1e-9))
+    assert (below.fx, below.fy) == pytest.approx((above.fx, above.fy), rel=1e-6)
+
+
+def test_exact_solver_reproduces_kalkers_linear_coefficients():
+    """At small creepage (normalised 1e-4, no slip to speak of) the exact solver's forces give
+    Kalker 1990 Table E.3's C11, C22, C23 (nu = 0.25: a/b = 1: 4.12, 3.67, 1.47; b/a = 0.5:
+    5.10, 4.90, 2.62) within the solver's stated 0.5 % (docs/contact.md), 1 % allowed here."""
+    g, n = 82e9, 80e3
+    for ratio, table in ((1.0, (4.12, 3.67, 1.47)), (2.0, (5.10, 4.90, 2.62))):
+        c = 5e-3
+        a, b = c * ratio ** 0.5, c / ratio ** 0.5
+        small = 1e-4 * 3 * 0.3 * n / (g * c * c)
+        fx = exact.solve(a, b, n, xi=small, poisson=0.25).fx
+        fy = exact.solve(a, b, n, eta=small, poisson=0.25).fy
+        fs = exact.solve(a, b, n, phi=small / c, poisson=0.25).fy
+        ours = (-fx / (g * c * c * small), -fy / (g * c * c * small), -fs / (g * c * c * small))
+        assert ours == pytest.approx(table, rel=0.01), (ratio, ours)
+    with pytest.raises(ValueError, match="field 'poisson' = 0.7"):
+        exact.solve(a, b, n, xi=1e-3, poisson=0.7)
+
+
 def test_profile_conicity_of_cones_and_table_interpolation():
     """A pair of cones has the conicity of its corrected Klingel radius difference at every
-    amplitude (the geometry's dr is linear: 0.05187 for tan(gamma) = 0.05 on the R80 arc, 0.5 %);
+    amplitude (the geometry's dr is linear: 0.05267 for tan(gamma) = 0.05 on the R300 crown, 0.5 %);
     the table interpolates linearly and refuses shifts outside it."""
     from raildyn.contact import geometry
 
     setup = geometry.WheelsetOnTrack(contact.conical_wheel(0.05), contact.inclined(contact.rail_60e1(), 1 / 40))
     tg = contact.profile_conicity(setup, [1e-3, 2e-3, 4e-3], y_max=0.006, step=2e-4)
-    assert tg == pytest.approx(0.05187, rel=5e-3)
+    assert tg == pytest.approx(0.05 / (1 - 0.05 * (0.3 + 0.46) / 0.75), rel=5e-3)
     table = contact.contact_table(setup, np.array([-2e-3, 0.0, 2e-3]))
     mid = contact.interpolate(table, 1e-3)
     assert mid["right_radius"][0] == pytest.approx(0.5 * (table.right.radius[1] + table.right.radius[2]))
@@ -202,11 +306,16 @@ def test_profile_conicity_of_cones_and_table_interpolation():
         contact.interpolate(table, 3e-3)
 
 
-def _wheelset_on_cones(dofs=("y", "z", "roll"), speed=10.0, rails=None, **contact_args):
-    from raildyn import track
+def _cones_setup():
     from raildyn.contact import geometry
 
-    setup = geometry.WheelsetOnTrack(contact.conical_wheel(0.05), contact.inclined(contact.rail_60e1(), 1 / 40))
+    return geometry.WheelsetOnTrack(contact.conical_wheel(0.05), contact.inclined(contact.rail_60e1(), 1 / 40))
+
+
+def _wheelset_on_cones(dofs=("y", "z", "roll"), speed=10.0, rails=None, **contact_args):
+    from raildyn import track
+
+    setup = _cones_setup()
     table = contact.contact_table(setup, np.linspace(-0.006, 0.006, 61))
     b = rd.ModelBuilder(gravity=9.81)
     b.add_rigid_body("ws", mass=1813.0, inertia=(1120.0, 112.0, 1120.0), dofs=list(dofs))
@@ -224,9 +333,11 @@ def test_contact_element_carries_the_weight_and_never_pulls():
     (to 0.5 %: the spin creep force in the inclined contact plane carries a share of Q);
     the penetration is the Hertz law's C N^(2/3). Lifted 1 mm the wheels lose contact: N = Q = 0
     (never a tensile normal force)."""
-    b, _ = _wheelset_on_cones()
+    b, table = _wheelset_on_cones()
     model = b.finalize()
-    state = rd.equilibrium(model)
+    start = model.state()
+    start["ws.z"] = contact.seated_drop(_cones_setup(), table, 1813.0 * 9.81 / 2)
+    state = rd.equilibrium(model, start)
     channels = [sensors.force(f"contact_{s}", k) for s in ("right", "left") for k in ("Q", "N", "Y", "penetration")]
     r = rd.simulate(model, 0.0, channels, initial_state=state)
     value = {name: float(r.dataset[name].values[0]) for name in r.dataset.data_vars}
@@ -302,7 +413,7 @@ def _s1002_wheelset(force_y=0.0, dofs=("y", "z", "roll")):
     for side, rail in (("right", right), ("left", left)):
         track.add_rail_point(b, f"rail_{side}", rail, 0.0, 10.0)
     names = contact.add_wheelset_contacts(b, "c", "axle", ("rail_right", "rail_left"), setup, table, 10.0)
-    b.add_harmonic_force("push", "axle", amplitude=(0, 0, 0), frequency=0.0, constant=(0, force_y, 0))
+    b.add_constant_force("push", "axle", (0, force_y, 0))
     return b.finalize(), table, names
 
 
@@ -411,7 +522,7 @@ def _car_on_four_wheelsets(rails, speed=5.0, offset=2.0, lift=0.0):
     rails = rails(b)
     b.add_rigid_body("car", mass=20e3, inertia=(2e4, 3e5, 3e5), dofs=["z", "roll", "pitch"])
     b.add_marker("load", "car", (offset, 0.0, 0.0))
-    b.add_harmonic_force("payload", "load", amplitude=(0, 0, 0), frequency=0.0, constant=(0, 0, 5e4))
+    b.add_constant_force("payload", "load", (0, 0, 5e4))
     for k, x in enumerate((5.25, 2.75, -2.75, -5.25)):
         b.add_rigid_body(f"ws{k}", mass=1813.0, inertia=(1120.0, 112.0, 1120.0), dofs=["z", "roll"],
                          position=(x, 0.0, 0.0))
@@ -425,8 +536,23 @@ def _car_on_four_wheelsets(rails, speed=5.0, offset=2.0, lift=0.0):
         contact.add_wheelset_contacts(b, f"c{k}", f"axle{k}", (f"rail{k}_right", f"rail{k}_left"), setup, table,
                                       speed, two_point=False)
     if lift:
-        b.add_harmonic_force("lift", "axle0", amplitude=(0, 0, 0), frequency=0.0, constant=(0, 0, -lift))
+        b.add_constant_force("lift", "axle0", (0, 0, -lift))
     return b.finalize()
+
+
+def _car_seated(model):
+    """The frame and its wheelsets lowered until the wheels press their rails with their share of
+    the weight (the static solve's start: a wheel that only touches has no contact stiffness)."""
+    axles, _ = _axle_loads()
+    start = model.state()
+    for k, load in enumerate(axles):
+        start[f"ws{k}.z"] = contact.seated_drop(_cones_setup(), _cones_table(), load / 2)
+    start["car.z"] = float(np.mean([start[f"ws{k}.z"] for k in range(4)]))
+    return start
+
+
+def _cones_table():
+    return contact.contact_table(_cones_setup(), np.linspace(-0.006, 0.006, 61))
 
 
 def _loads(result):
@@ -458,7 +584,7 @@ def test_eight_contacts_carry_a_vehicle_on_rigid_track():
         return {"left": left, "right": right}
 
     model = _car_on_four_wheelsets(rails)
-    static = rd.equilibrium(model)
+    static = rd.equilibrium(model, _car_seated(model))
     r = rd.simulate(model, 0.0, _q_channels(), initial_state=static)
     q = _loads(r)
     axles, weight = _axle_loads()
@@ -495,7 +621,7 @@ def test_eight_contacts_carry_a_vehicle_on_flexible_rails():
     start = model.state()
     start["car.z"] = (20e3 * 9.81 + 5e4) / 8e6  # on the springs: the start-up is the track's
     for k in range(4):
-        start[f"ws{k}.z"] = 1.5e-4
+        start[f"ws{k}.z"] = 1.5e-4 + contact.seated_drop(_cones_setup(), _cones_table(), 1.0)  # touching
     channels = _q_channels() + [sensors.displacement(f"rail{k}_right", "z") for k in range(4)]
     r = rd.simulate(model, 0.6, channels, initial_state=start, integrator={"method": "zhai", "step": 1e-5},
                     output_rate=1000.0)
@@ -509,12 +635,14 @@ def test_eight_contacts_carry_a_vehicle_on_flexible_rails():
 
 def test_s1002_contact_geometry_is_smooth_at_fine_shifts():
     """On C2 splines of the profiles the contact point moves continuously with the shift: over
-    0.02 mm steps near the centre the wheel contact position changes monotonically, the contact
-    angle's second difference is far below its first (smooth, no staircase from the profile's
-    0.1 mm points) and the wheel curvature changes by under 1 % per step (it alternated between
-    0 and -14 /m on the points' polygon)."""
+    0.02 mm steps between 0.6 and 1 mm of shift (beyond the jump of the contact from the tread's
+    centre toward the flange at 0.23 mm, which CONTACT's benchmark case A-2.2 shows between 0 and
+    0.5 mm too) the wheel contact position changes monotonically, the contact angle's second
+    difference is far below its first (smooth, no staircase from the profile's 0.1 mm points)
+    and the wheel curvature changes by under 1 % per step (it alternated between 0 and -14 /m on
+    the points' polygon)."""
     setup = _s1002_on_60e1()
-    t = contact.contact_table(setup, np.arange(0.0, 0.4001e-3, 0.02e-3))
+    t = contact.contact_table(setup, np.arange(0.6e-3, 1.0001e-3, 0.02e-3))
     du = np.diff(t.right.wheel_u)
     assert np.all(du < 0)  # toward the flange as the wheelset moves right
     first, second = np.diff(t.right.angle), np.diff(t.right.angle, 2)
@@ -542,7 +670,9 @@ def test_linearised_wheelset_matches_the_time_domain_on_s1002():
         track.add_rail_point(b, f"rail_{side}", rail, 0.0, speed)
         contact.add_wheel_rail_contact(b, f"c_{side}", f"rail_{side}", "axle", setup, table, side, speed, law="linear")
     model = b.finalize()
-    static = rd.equilibrium(model, held=["ws.pitch"])
+    seated = model.state()
+    seated["ws.z"] = contact.seated_drop(setup, table, 1813.0 * 9.81 / 2)
+    static = rd.equilibrium(model, seated, held=["ws.pitch"])
     start = static.copy()
     start["ws.y"] += 1e-5
     r = rd.simulate(model, 0.3, [sensors.coordinate("ws.y")], initial_state=start,

@@ -11,6 +11,7 @@ import pytest
 import raildyn as rd
 from raildyn import contact, irregularity as irr, sensors, track
 from raildyn.contact import geometry
+from raildyn.verification.harness import window_against_long_track
 
 
 # --- spectra ---------------------------------------------------------------------------------
@@ -194,12 +195,20 @@ def _setup():
     return setup, contact.contact_table(setup, np.linspace(-0.006, 0.006, 61))
 
 
+def _seated(model):
+    """The wheelset pressed onto its rails with its static load (a start for Newton)."""
+    setup, table = _setup()
+    start = model.state()
+    start["ws.z"] = contact.seated_drop(setup, table, (1813.0 * 9.81 + 6e4) / 2)
+    return start
+
+
 def _wheelset(rails, x0, speed, irregularity, distance0=None, dofs=("z", "roll")):
     setup, table = _setup()
     b = rd.ModelBuilder(gravity=9.81)
     b.add_rigid_body("ws", mass=1813.0, inertia=(1120.0, 112.0, 1120.0), dofs=list(dofs))
     b.add_marker("axle", "ws")
-    b.add_harmonic_force("car", "axle", amplitude=(0, 0, 0), frequency=0.0, constant=(0, 0, 6e4))
+    b.add_constant_force("car", "axle", (0, 0, 6e4))
     for side, rail in (("right", rails[1]), ("left", rails[0])):
         track.add_rail_point(b, f"rail_{side}", rail, x0, speed)
     contact.add_wheelset_contacts(b, "c", "axle", ("rail_right", "rail_left"), setup, table, speed, two_point=False,
@@ -217,8 +226,8 @@ def test_static_wheelset_settles_on_the_irregular_rails():
     states = []
     for t in (flat, tilted):
         model = _wheelset(track.rigid_rails(), 0.0, 10.0, t).finalize()
-        guess = model.state()
-        guess["ws.z"] = float(t.vertical[0]) + 5e-5  # in contact: the Newton solve needs the contacts' stiffness
+        guess = _seated(model)  # in contact: the Newton solve needs the contacts' stiffness
+        guess["ws.z"] += float(t.vertical[0])
         guess["ws.roll"] = -float(t.cross_level[0]) / 1.5
         states.append(rd.equilibrium(model, guess))
     setup, table = _setup()
@@ -232,7 +241,8 @@ def test_contact_takes_the_rail_points_start_and_refuses_an_irregularity_that_mi
     b = _wheelset(track.rigid_rails(), 3.0, 10.0, t)
     assert b.track_position("rail_right") == 3.0
     model = b.finalize()
-    r = rd.simulate(model, 0.01, [sensors.force("c_right", "distance")], initial_state=rd.equilibrium(model),
+    r = rd.simulate(model, 0.01, [sensors.force("c_right", "distance")],
+                    initial_state=rd.equilibrium(model, _seated(model)),
                     output_rate=1000.0)
     assert r.dataset["c_right.distance"].values == pytest.approx(3.0 + 10.0 * r.dataset["time"].values)
     with pytest.raises(rd.ModelError, match=r"c_right.*field 'distance0' = -5 is invalid: expected a start inside"):
@@ -241,7 +251,7 @@ def test_contact_takes_the_rail_points_start_and_refuses_an_irregularity_that_mi
         _wheelset(track.rigid_rails(), 0.0, 10.0, "tbt3352")
     model = _wheelset(track.rigid_rails(), 19.0, 10.0, t).finalize()  # 1 m of irregularity left
     with pytest.raises(rd.ModelError, match=r"c_right': at t = .* the distance 20.* is outside the rail irregularity"):
-        rd.simulate(model, 0.2, [sensors.force("c_right", "Q")], initial_state=rd.equilibrium(model))
+        rd.simulate(model, 0.2, [sensors.force("c_right", "Q")], initial_state=rd.equilibrium(model, _seated(model)))
 
 
 def test_irregularity_under_a_wheel_is_continuous_across_window_shifts():
@@ -268,14 +278,14 @@ def test_irregularity_under_a_wheel_is_continuous_across_window_shifts():
 
     channels = [sensors.force("c_right", "Q"), sensors.force("c_left", "Q"), sensors.force("c_right", "irregularity_z"),
                 sensors.force("c_left", "irregularity_z"), sensors.force("c_right", "distance")]
-    settings = {"method": "zhai", "step": 1e-5}
-    runs = {}
-    for label, spans, x0 in (("fixed", 60, -6.1), ("window", 24, -0.1)):  # same place relative to the supports
+
+    def on(windowed):  # the same place relative to the supports: -6.1 m on 36 m, -0.1 m on 14.4 m
+        spans, x0 = (24, -0.1) if windowed else (60, -6.1)
         b, rails = build(spans, x0)
         setup, table = _setup()
         b.add_rigid_body("ws", mass=1813.0, inertia=(1120.0, 112.0, 1120.0), dofs=["z", "roll"])
         b.add_marker("axle", "ws")
-        b.add_harmonic_force("car", "axle", amplitude=(0, 0, 0), frequency=0.0, constant=(0, 0, 6e4))
+        b.add_constant_force("car", "axle", (0, 0, 6e4))
         for side, rail in (("right", rails[1]), ("left", rails[0])):
             track.add_rail_point(b, f"rail_{side}", rail, x0, speed)
         contact.add_wheelset_contacts(b, "c", "axle", ("rail_right", "rail_left"), setup, table, speed,
@@ -283,19 +293,18 @@ def test_irregularity_under_a_wheel_is_continuous_across_window_shifts():
         model = b.finalize()
         start = model.state()
         start["ws.z"] = 1e-3
-        window = track.travelling_window(model, rails, "rail_right") if label == "window" else None
-        runs[label] = rd.simulate(model, duration, channels, integrator=settings, output_rate=5000.0,
-                                  initial_state=start, window=window)
-    d = runs["window"].dataset
-    assert runs["window"].statistics["track_shifts"] >= 5
+        return model, track.travelling_window(model, rails, "rail_right") if windowed else None, start
+
+    runs = window_against_long_track(on, channels, duration, after=0.14, output_rate=5000.0)
+    d = runs.moving.dataset
+    assert runs.shifts >= 5
     distance = d["c_right.distance"].values
     assert distance == pytest.approx(speed * d["time"].values, abs=1e-12)
     for side in ("right", "left"):
         assert d[f"c_{side}.irregularity_z"].values == pytest.approx(t.at(distance, side)[0], abs=1e-12)
-    keep = d["time"].values > 0.14
     for side in ("right", "left"):
-        a, b = runs["fixed"].dataset[f"c_{side}.Q"].values[keep], d[f"c_{side}.Q"].values[keep]
-        assert np.max(np.abs(a - b)) < 0.01 * np.max(np.abs(a))
+        assert runs.difference(f"c_{side}.Q") < 0.01
+        a, _ = runs.values(f"c_{side}.Q")
         assert np.std(a) > 1e3  # the irregularity makes the load vary
 
 
@@ -329,5 +338,5 @@ def test_verification_area_irregularity_passes():
 
     checks = verification.run(["irregularity"])
     assert len(checks) > 40
-    failed = [(c.id, c.value, c.reference, c.allowed) for c in checks if not c.passed]
+    failed = [(c.id, c.value, c.reference, c.allowed) for c in checks if c.passed == bool(c.known_gap)]
     assert not failed

@@ -17,6 +17,9 @@ def test_case(case):
     )
     for c in checks:
         assert c.source and c.quantity and c.tolerance >= 0
+    # every row says what it compares with (docs/verification.md, "Kinds of check")
+    unlabelled = [c.id for c in checks if not c.kind]
+    assert not unlabelled, f"checks without a kind: {unlabelled}"
     # a documented known gap must still fail: once it passes, its label (and its text) must go
     closed = [c.id for c in checks if c.known_gap and c.passed]
     assert not closed, f"known gaps that now pass (remove their known_gap label and update the docs): {closed}"

@@ -49,7 +49,8 @@ def _outputs(model, state, names: list[str], quantity: str) -> np.ndarray:
 @case("vehicle.statics", AREA, "static wheel loads of the built-in vehicles")
 def statics() -> list[Check]:
     """Each built-in vehicle at rest on rigid track (static equilibrium with the spin and the
-    longitudinal position held): the eight wheel loads Q sum to the weight (1e-9), and their
+    longitudinal position held): the eight wheel loads Q sum to the weight (1e-8, the static
+    solve's tolerance on its residual scale), and their
     moments about the rail-level axes balance the weights' (Sum Q x = Sum m g x, Sum Q y_c = Sum
     m g y, with y_c the contact's lateral position: 1e-4 of W times the half wheelbase / the
     contact half distance, since the small-displacement model applies each force at its
@@ -71,11 +72,12 @@ def statics() -> list[Check]:
         source = "statics of the whole vehicle (rigid track)"
         out += [
             Check(f"vehicle.statics.{name}.weight", AREA, f"{p.name}: sum of the eight wheel loads", weight,
-                  float(q.sum()), 1e-9, source, unit="N", relative=True),
+                  float(q.sum()), 1e-8, source, unit="N", relative=True, kind="independent"),
             Check(f"vehicle.statics.{name}.pitch_moment", AREA, f"{p.name}: sum Q x - sum m g x", 0.0,
-                  float(np.sum(q * x) - moment_x), 1e-4 * weight * p.geometry.half_wheelbase, source, unit="N m"),
+                  float(np.sum(q * x) - moment_x), 1e-4 * weight * p.geometry.half_wheelbase, source, unit="N m",
+                  kind="independent"),
             Check(f"vehicle.statics.{name}.roll_moment", AREA, f"{p.name}: sum Q y_contact - sum m g y", 0.0,
-                  float(np.sum(q * y) - moment_y), 1e-4 * weight * 0.75, source, unit="N m"),
+                  float(np.sum(q * y) - moment_y), 1e-4 * weight * 0.75, source, unit="N m", kind="independent"),
         ]
     return out
 
@@ -101,7 +103,7 @@ def equipment_mounts() -> list[Check]:
     forces agree with the seed's static analysis of the equipment (eqs. 1-8, three-direction
     mounts, fixed base: the rigid carbody's own displacement does not change them) within 1e-6 of
     the weight share, and they balance the equipment's weight and moments."""
-    from raildyn import vehicle
+    from raildyn import references, vehicle
     from raildyn.design import mounts
 
     base = vehicle.load_vehicle("emu_seed000")
@@ -117,19 +119,24 @@ def equipment_mounts() -> list[Check]:
         source = "seed 000 eqs. 1-8 (static analysis of the equipment on its mounts)"
         out.append(Check(f"vehicle.equipment_mounts.{count}.forces", AREA, f"{count} mounts: max |F_mount - "
                          "F_reference| (x, y, z) / (m g / q)", 0.0,
-                         float(np.max(np.abs(computed - reference)) / share), 1e-6, source))
+                         float(np.max(np.abs(computed - reference)) / share), 1e-6,
+                         source + " as raildyn.design.mounts implements them", kind="consistency"))
         rel = [np.asarray(m.position) - np.asarray(e.eccentricity) for m in e.mounts]
         moment = sum(np.cross(r, f) for r, f in zip(rel, computed))
         out.append(Check(f"vehicle.equipment_mounts.{count}.vertical", AREA, f"{count} mounts: sum of the vertical "
-                         "mount forces", e.mass * G, float(computed[:, 2].sum()), 1e-9, source, unit="N", relative=True))
+                         "mount forces", e.mass * G, float(computed[:, 2].sum()), 1e-9, source, unit="N", relative=True,
+                         kind="independent"))
         out.append(Check(f"vehicle.equipment_mounts.{count}.moment", AREA, f"{count} mounts: |moment of the mount "
                          "forces about the centre of gravity|", 0.0, float(np.linalg.norm(moment)),
-                         1e-6 * e.mass * G, source, unit="N m"))
-        if count == 4:
+                         1e-6 * e.mass * G, source, unit="N m", kind="independent"))
+        if count == 4:  # four corner mounts of equal stiffness at x = +-2.5 m, y = +-1.4 m
+            corner = references.four_corner_reactions(e.mass * G, e.eccentricity[:2], 2.5, 1.4,
+                                                      [m.position[:2] for m in e.mounts])
             out.append(Check("vehicle.equipment_mounts.4.eccentric_share", AREA, "4 mounts: front right mount's share "
                              "of the weight (the centre of gravity 0.6 m forward, 0.3 m right)",
-                             float(reference[0, 2] / (e.mass * G)), float(computed[0, 2] / (e.mass * G)), 1e-6,
-                             source, relative=True))
+                             float(corner[0] / (e.mass * G)), float(computed[0, 2] / (e.mass * G)), 1e-6,
+                             "statics of four equal corner mounts, W / 4 (1 + e_x x / A^2 + e_y y / B^2)", relative=True,
+                             kind="independent"))
     return out
 
 
@@ -208,7 +215,8 @@ def rigid_modes() -> list[Check]:
     for label, reference in carbody_hand_estimates(p).items():
         out.append(Check(f"vehicle.rigid_modes.{label}", AREA, f"carbody {label.replace('_', ' ')} frequency",
                          reference, computed.get(label, float("nan")), 5e-2,
-                         "hand estimate from the suspension stiffnesses (docs/vehicle.md)", unit="Hz", relative=True))
+                         "hand estimate from the suspension stiffnesses (docs/vehicle.md)", unit="Hz", relative=True,
+                         kind="independent"))
     return out
 
 
@@ -282,13 +290,116 @@ def hunting() -> list[Check]:
     return [
         Check("vehicle.hunting.time_domain_critical_speed", AREA, "speed where the nonlinear runs' growth rate of "
               f"a 10 um offset is zero (0.95 / 1.05 V_lin; hunting at {critical.frequency:.2f} Hz)", v_lin, float(v0),
-              2e-2, source, unit="m/s", relative=True),
+              2e-2, source, unit="m/s", relative=True, kind="consistency"),
         Check("vehicle.hunting.growth_below", AREA, "growth rate at 0.95 V_lin, nonlinear run", eigen[0], rates[0],
-              0.1, "real part of the hunting eigenvalue", unit="1/s"),
+              0.1, "real part of the hunting eigenvalue", unit="1/s", kind="consistency"),
         Check("vehicle.hunting.growth_above", AREA, "growth rate at 1.05 V_lin, nonlinear run", eigen[1], rates[1],
-              0.1, "real part of the hunting eigenvalue", unit="1/s"),
+              0.1, "real part of the hunting eigenvalue", unit="1/s", kind="consistency"),
         Check("vehicle.hunting.subcritical", AREA, f"nonlinear critical speed by stepped speed reduction "
-              f"({v_nl:.0f} m/s) above V_lin ({v_lin:.1f} m/s) [m/s]; 0 when below", 0.0,
-              float(max(v_nl - v_lin, 0.0)) if np.isfinite(v_nl) else float("nan"), 0.0,
-              "subcritical Hopf bifurcation of S1002's flange contact"),
+              f"({v_nl:.0f} m/s) minus V_lin ({v_lin:.1f} m/s), at most 0", 0.0, float(v_nl - v_lin), 0.0,
+              "subcritical Hopf bifurcation of S1002's flange contact", unit="m/s", kind="inequality", bound="upper"),
+    ]
+
+
+#: the least damping ratio the built-in cars' lateral modes must keep at their maximum speed
+#: (docs/vehicle.md, "Running stability of the built-in cars")
+MIN_LATERAL_DAMPING = 0.03
+
+
+@case("vehicle.running_stability", AREA, "running stability of every built-in car at its maximum speed")
+def running_stability() -> list[Check]:
+    """Each built-in car on S1002 / 60E1 1:40 with its own flange-back distance, rigid track,
+    Shen-Hedrick-Elkins (mu = 0.3), its maximum operating speed V_max from its file:
+    (1) EN 14363's margin: linearised at 1.1 V_max every lateral mode (the oscillatory modes of
+    0.2 to 15 Hz whose lateral, roll and yaw coordinates carry half their kinetic energy) is
+    damped (damping ratio >= 0); (2) at V_max the least-damped lateral mode keeps at least 3 % of
+    critical damping, the stated design minimum; (3) in the time domain with the nonlinear
+    two-point contact, at V_max on smooth track, the leading bogie and its wheelsets kicked 3 mm
+    sideways: the lateral swing of the leading wheelset (peak to peak) over the last of 6 s is at
+    most half that over the first second after 0.5 s (the motion decays). The Manchester vehicle
+    has no operating speed of its own (200 km/h is assumed); its critical speed is the
+    benchmark's (vehicle.hunting)."""
+    import raildyn as rd
+    from raildyn import sensors, vehicle
+    from raildyn.vehicle import stability
+
+    out = []
+    for name in vehicle.BUILT_IN:
+        p = vehicle.load_vehicle(name)
+        v_max = p.max_speed
+        for factor, label in ((1.1, "1.1_vmax"), (1.0, "vmax")):
+            model, _, state = _built(p, speed=factor * v_max, table_half=0.012)
+            m = stability.lateral_modes(model, state)[0]
+            limit = 0.0 if factor > 1 else MIN_LATERAL_DAMPING
+            out.append(Check(f"vehicle.running_stability.{name}.{label}", AREA,
+                             f"{p.name}: least damping ratio of the lateral modes at {factor * v_max * 3.6:.0f} km/h "
+                             f"({m.damped_frequency:.2f} Hz, {m.dominant})", limit, m.damping_ratio, 0.0,
+                             "EN 14363 (critical speed >= 1.1 V_max)" if factor > 1 else
+                             "design minimum of the lateral modes' damping (docs/vehicle.md)",
+                             kind="inequality", bound="lower"))
+        model, v, state = _built(p, speed=v_max, two_point=True, table_half=0.012)
+        start = state.copy()
+        for body in ("bogie_1", "wheelset_1", "wheelset_2"):
+            start[f"{body}.y"] += 3e-3
+        r = rd.simulate(model, 6.0, [sensors.coordinate("wheelset_1.y")], initial_state=start,
+                        integrator={"method": "zhai", "step": 5e-5}, output_rate=500.0)
+        t, y = r.dataset["time"].values, r.dataset["wheelset_1.y"].values
+        first = float(np.ptp(y[(t >= 0.5) & (t < 1.5)]))
+        last = float(np.ptp(y[t >= t[-1] - 1.0]))
+        out.append(Check(f"vehicle.running_stability.{name}.kick_decays", AREA,
+                         f"{p.name}: leading wheelset's lateral swing in the last second / in the first, after a "
+                         f"3 mm kick at {v_max * 3.6:.0f} km/h", 0.5, last / first, 0.0,
+                         "a stable car's motion decays (nonlinear run, two-point contact)", kind="inequality",
+                         bound="upper"))
+    return out
+
+
+#: the flagship run's limits on good track (docs/vehicle.md, "The flagship on good track")
+FLAGSHIP_DISTANCE = 1000.0   # m of the shipped case (CRTS II slab track, TB/T 3352 irregularity)
+Q_OVER_STATIC_LIMIT = 2.5    # raw wheel load against the static one
+Y_OVER_Q_LIMIT = 0.8         # raw Y/Q of every wheel
+
+
+@case("vehicle.flagship_run", AREA, "the flagship case on good track: the weight carried, no wheel overloaded or "
+      "near flange climbing")
+def flagship_run() -> list[Check]:
+    """The shipped flagship case (the CRH3-type car with its flexible carbody and the converter
+    on eight mounts at 350 km/h on CRTS II slab track with TB/T 3352 irregularity, seed 1) over
+    its first kilometre, every raw sample from t = 0 (the car starts settled): (1) the eight wheel
+    loads Q (each wheel's tread and flange contact) sum, on average over the run, to the car's
+    weight within 0.5 % (the vertical accelerations average out; the track's irregularity has no
+    mean); (2) no raw Q exceeds 2.5 times the static wheel load W / 8 (a sound car on good track
+    stays well below; EN 14363's quasi-static and dynamic wheel force limits apply to filtered
+    values, so a raw bound of 2.5 catches contact spikes, which are numerical or a defect); (3) no
+    raw Y / Q exceeds 0.8 (the Nadal-type limit of EN 14363 / UIC 518 on the 2 m sliding mean,
+    applied here to every raw sample of every wheel carrying at least a tenth of its static load:
+    on good straight track the flanges are not touched)."""
+    from raildyn.case import flagship_case, run_case
+
+    case = flagship_case().override({"run": {"distance": FLAGSHIP_DISTANCE}})
+    p = case.vehicle_parameters()
+    ds = run_case(case).dataset
+    weight = p.mass * G
+    static = weight / 8
+    q_sum = 0.0
+    q_max, yq_max = 0.0, 0.0
+    for w in range(1, 5):
+        for side in ("right", "left"):
+            names = [n for n in (f"contact_{w}_{side}", f"contact_{w}_{side}_second") if f"{n}.Q" in ds]
+            q = sum(ds[f"{n}.Q"].values for n in names)
+            y = sum(ds[f"{n}.Y"].values for n in names)
+            q_sum = q_sum + q
+            q_max = max(q_max, float(q.max()))
+            loaded = q > 0.1 * static
+            yq_max = max(yq_max, float(np.max(np.abs(y[loaded]) / q[loaded])))
+    source = f"the flagship case over {FLAGSHIP_DISTANCE:g} m (docs/vehicle.md)"
+    return [
+        Check("vehicle.flagship_run.weight", AREA, "mean over the run of the eight wheel loads", weight,
+              float(np.mean(q_sum)), 5e-3, "the car's weight (" + source + ")", unit="N", relative=True,
+              kind="independent"),
+        Check("vehicle.flagship_run.q_max", AREA, "largest raw wheel load / static wheel load W / 8",
+              Q_OVER_STATIC_LIMIT, q_max / static, 0.0, source, kind="inequality", bound="upper"),
+        Check("vehicle.flagship_run.y_over_q_max", AREA, "largest raw Y / Q of any wheel", Y_OVER_Q_LIMIT, yq_max,
+              0.0, "EN 14363 / UIC 518 flange-climbing limit, on raw samples (" + source + ")", kind="inequality",
+              bound="upper"),
     ]
