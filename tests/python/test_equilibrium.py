@@ -10,6 +10,7 @@ from raildyn import sensors
 from raildyn.analysis import solve_equilibrium
 from raildyn.case import Case
 from raildyn.errors import ModelError
+from raildyn.vehicle.assemble import seated_state
 from raildyn.verification.statics import total_weight
 
 G = 9.81
@@ -87,13 +88,13 @@ def test_a_start_with_every_wheel_above_its_rail_says_how_to_start(emu_rigid):
 
 
 def test_a_lifted_wheelset_settles_onto_its_rails():
-    """Wheelset 1 and its axle boxes started 3 mm above the rails (smooth track): Newton's first
-    Jacobian has no vertical stiffness for it; the pseudo-transient continuation lets it down and
-    the loads carry the weight (statics, 1e-6), the same state as from the reference start
+    """Wheelset 1 and its axle boxes started 3 mm above the seated start (smooth track): Newton's
+    first Jacobian has no vertical stiffness for it; the pseudo-transient continuation lets it
+    down and the loads carry the weight (statics, 1e-6), the same state as from the seated start
     (1e-7 m)."""
     case = _case("crh3_seed004", "rigid", irregular=False)
     built = case.build()
-    start = built.model.state()
+    start = seated_state(built.model, built.vehicle)
     for name in ["wheelset_1.z"] + [f"{b}.z" for b in built.vehicle.axle_boxes if b.startswith("axle_box_1_")]:
         start[name] -= 0.003
     sol = solve_equilibrium(built.model, start, held=built.vehicle.held_coordinates)

@@ -149,7 +149,7 @@ StaticStart WheelRailContact::DoCheckStaticStart(const ElementInput& in) const {
                   " mm): start the wheelset inside the table, e.g. centred on its rails (lateral position = the "
                   "rail's lateral position" + (p_.irregularity ? " + its alignment irregularity there, " +
                   FormatNumber(irr.lateral * 1e3) + " mm" : std::string()) +
-                  ") at the table's drop and roll there (the vehicle's reference state on smooth track)";
+                  ") at the table's drop and roll there (raildyn.vehicle.assemble.seated_state)";
     return out;
   }
   if (shift <= t.y.front() + dy_ || shift >= t.y.back() - dy_)

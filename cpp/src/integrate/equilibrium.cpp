@@ -144,8 +144,8 @@ void RequireStart(const StartReport& report) {
     throw ModelError("equilibrium: no wheel touches its rail at the start, so nothing carries the vehicle (" +
                      FirstOf(report.open_notes, 2) +
                      "): start with every wheelset on its rails, at the contact table's drop z0 and roll phi0 for "
-                     "its lateral shift (the vehicle's reference state does this on smooth track; with a vertical "
-                     "irregularity add the rails' irregularity under each wheelset)");
+                     "its lateral shift plus the rails' irregularity under it (for a vehicle of raildyn.vehicle: "
+                     "raildyn.vehicle.assemble.seated_state, the default start of static_equilibrium)");
 }
 
 // The diagonal of the mass matrix (of each block) and 1 for the internal states: the scaling of

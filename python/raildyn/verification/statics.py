@@ -51,7 +51,10 @@ def _wheelset_on_flexible_rails(load_wheelset: bool, spacing: float, kp: float):
         contact.add_wheelset_contacts(b, "contact", "axle", ("rail_point_right", "rail_point_left"), setup, table,
                                       10.0, two_point=False)
     model = b.finalize()
-    return model, rd.equilibrium(model), rails
+    start = model.state()
+    if load_wheelset:
+        start["ws.z"] = float(np.interp(0.0, table.y, table.z))  # touching: the table's drop
+    return model, rd.equilibrium(model, start), rails
 
 
 @case("engine.equilibrium.moving_wheelset", "engine", "a wheelset on flexible rails through moving rail points")
@@ -62,7 +65,7 @@ def moving_wheelset() -> list[Check]:
     less its self-weight deflection, is the Timoshenko beam on Winkler foundation's under half the
     wheelset's weight (the closed form also used by ``track.boef.deflection_timoshenko``: 1e-3);
     the fasteners carry the wheelset's and the rails' weight (global balance, 1e-6)."""
-    from raildyn import sensors, simulate, track
+    from raildyn import references, sensors, simulate, track
 
     spacing = 0.65 / 16
     kp = 60e6 * spacing / 0.65
@@ -75,7 +78,7 @@ def moving_wheelset() -> list[Check]:
     node = rails[1].nearest_node(0.0)
     self_weight = bare_state[f"right_rail.w[{node}]"]
     load = 0.5 * 1813.0 * G
-    reference = track.timoshenko_foundation_deflection(track.rail_section("UIC60"), 60e6 / 0.65, load)
+    reference = references.timoshenko_foundation_deflection(track.rail_section("UIC60"), 60e6 / 0.65, load)
     source = "Timoshenko beam on Winkler foundation, exact Fourier integral (k = 60 MN/m / 0.65 m)"
     out = [Check(f"engine.equilibrium.moving_wheelset.deflection_{side}", "engine",
                  f"rail deflection under the {side} wheel (static, moving rail point), less self-weight",
