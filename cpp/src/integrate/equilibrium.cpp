@@ -306,17 +306,20 @@ class NewtonSolver {
       }
       ++iterations_;
       system_.set_irregularity_scale(lambda);
-      SparseMatrix jac = HoldUnknowns(system_.CalcStaticJacobian(StateAt(z)), held_);
+      SparseMatrix damping;
+      SparseMatrix jac = system_.CalcStaticJacobian(StateAt(z), &damping);
       const bool pseudo = std::isfinite(tau);
       if (pseudo) {
+        // the implicit Euler step from rest of M q'' = f(q, q', s), s' = g: q' = dq / tau,
+        // q'' = dq / tau^2, so J - [[M / tau^2 + C / tau, 0], [-Gv / tau, I / tau]]
         std::vector<Eigen::Triplet<double>> shift;
         for (int i = 0; i < n_ + ns_; ++i)
-          if (!held_[static_cast<size_t>(i)])
-            shift.emplace_back(i, i, i < n_ ? -pseudo_mass_[i] / (tau * tau) : -1.0 / tau);
+          shift.emplace_back(i, i, i < n_ ? -pseudo_mass_[i] / (tau * tau) : -1.0 / tau);
         SparseMatrix diagonal(n_ + ns_, n_ + ns_);
         diagonal.setFromTriplets(shift.begin(), shift.end());
-        jac = jac + diagonal;
+        jac = jac + diagonal + damping / tau;
       }
+      jac = HoldUnknowns(jac, held_);
       lu_.compute(jac);
       VectorX step;
       if (lu_.info() == Eigen::Success) step = lu_.solve(-r);

@@ -111,7 +111,7 @@ int FirstOrderSystem::Jacobian(double t, N_Vector y, SUNMatrix jac) {
   }
 }
 
-SparseMatrix FirstOrderSystem::CalcStaticJacobian(const State& state) {
+SparseMatrix FirstOrderSystem::CalcStaticJacobian(const State& state, SparseMatrix* velocity_jacobian) {
   const SystemJacobian sj = CalcSystemJacobian(*model_, state, ws_, MovingMarkers::kAtTime);
   ++jacobian_evaluations_;
   std::vector<Eigen::Triplet<double>> t;
@@ -120,6 +120,13 @@ SparseMatrix FirstOrderSystem::CalcStaticJacobian(const State& state) {
       for (SparseMatrix::InnerIterator it(m, c); it; ++it)
         t.emplace_back(r0 + it.row(), c0 + it.col(), scale * it.value());
   };
+  if (velocity_jacobian) {  // d(f, g)/dv = [[-C], [Gv]], padded to the columns of z = (q, s)
+    add(sj.C, 0, 0, -1.0);
+    add(sj.Gv, n_, 0, 1.0);
+    velocity_jacobian->resize(n_ + ns_, n_ + ns_);
+    velocity_jacobian->setFromTriplets(t.begin(), t.end());
+    t.clear();
+  }
   add(sj.K, 0, 0, -1.0);
   add(sj.Fs, 0, n_, 1.0);
   add(sj.Gq, n_, 0, 1.0);

@@ -16,10 +16,14 @@
 ///      taken: it points along a nearly free motion);
 ///   3. when Newton stalls (a singular J, e.g. a wheelset lifted off both rails; a step that no
 ///      backtracking makes better), pseudo-transient continuation (Kelley and Keyes, SIAM J.
-///      Numer. Anal. 35 (1998) 508-523): (J - S(tau)) dz = -R with S = diag(m_i / tau^2) on the
-///      coordinates (m_i: the mass matrix's diagonal) and diag(1 / tau) on the internal states:
-///      an implicit step of the motion M q'' = f from rest, so a free motion falls a bounded
-///      distance g tau^2 instead of an infinite one. Its steps are taken as they are (bounded);
+///      Numer. Anal. 35 (1998) 508-523) as the implicit Euler step from rest of the damped motion
+///      M q'' = f(q, q', s), s' = g(q, q', s) with q' = dq / tau, q'' = dq / tau^2:
+///        [[-K - C / tau - M_d / tau^2, Fs], [Gq + Gv / tau, Gs - I / tau]] dz = -R
+///      (M_d: the mass matrix's diagonal; C = -df/dv, Gv = dg/dv). A free motion falls a bounded
+///      distance g tau^2 instead of an infinite one, and the damping (the suspension's and the
+///      creep forces' at the travel speed) keeps the circulatory creep stiffness (a yaw angle's
+///      lateral force) from the flutter that the undamped steps show. Its steps are taken as
+///      they are (bounded);
 ///      tau starts at tau0, follows the residual's ratio ("switched evolution relaxation",
 ///      tau_k+1 = tau_k |R_k| / |R_k+1|, Mulder and van Leer 1985) clamped to [0.2, 10] and at
 ///      least doubling while the residual does not rise, shrinks as sqrt(f) after a step the

@@ -58,8 +58,9 @@ class FirstOrderSystem {
   int StaticResidual(N_Vector z, N_Vector r);
   int StaticJacobian(N_Vector z, SUNMatrix jac);
   /// Sparse static Jacobian [[-K, Fs], [Gq, Gs]] at v = 0, moving markers frozen at the state's
-  /// time (MovingMarkers::kAtTime).
-  SparseMatrix CalcStaticJacobian(const State& state);
+  /// time (MovingMarkers::kAtTime); with `velocity_jacobian`, also d(f, g)/dv = [[-C, 0], [Gv, 0]]
+  /// in the same (n + ns) square layout.
+  SparseMatrix CalcStaticJacobian(const State& state, SparseMatrix* velocity_jacobian = nullptr);
   void RethrowPending();
   bool has_pending() const { return static_cast<bool>(pending_); }
   long rhs_evaluations() const { return rhs_evaluations_; }
