@@ -294,7 +294,6 @@ class NewtonSolver {
         return inf;
       }
     };
-    // a stalled step: a smaller pseudo-time step, or from Newton back to the last one taken
     // a stalled step: a smaller pseudo-time step, or from Newton to tau0
     auto stall = [&]() { tau = std::isfinite(tau) ? 0.1 * tau : tau0; };
     int local = 0;
