@@ -144,8 +144,8 @@ void RequireStart(const StartReport& report) {
     throw ModelError("equilibrium: no wheel touches its rail at the start, so nothing carries the vehicle (" +
                      FirstOf(report.open_notes, 2) +
                      "): start with every wheelset on its rails, at the contact table's drop z0 and roll phi0 for "
-                     "its lateral shift (the vehicle's reference state does this on smooth track; with a vertical "
-                     "irregularity add the rails' irregularity under each wheelset)");
+                     "its lateral shift plus the rails' irregularity under it (for a vehicle of raildyn.vehicle: "
+                     "raildyn.vehicle.assemble.seated_state, the default start of static_equilibrium)");
 }
 
 // The diagonal of the mass matrix (of each block) and 1 for the internal states: the scaling of
@@ -294,7 +294,6 @@ class NewtonSolver {
         return inf;
       }
     };
-    // a stalled step: a smaller pseudo-time step, or from Newton back to the last one taken
     // a stalled step: a smaller pseudo-time step, or from Newton to tau0
     auto stall = [&]() { tau = std::isfinite(tau) ? 0.1 * tau : tau0; };
     int local = 0;
@@ -306,17 +305,20 @@ class NewtonSolver {
       }
       ++iterations_;
       system_.set_irregularity_scale(lambda);
-      SparseMatrix jac = HoldUnknowns(system_.CalcStaticJacobian(StateAt(z)), held_);
+      SparseMatrix damping;
+      SparseMatrix jac = system_.CalcStaticJacobian(StateAt(z), &damping);
       const bool pseudo = std::isfinite(tau);
       if (pseudo) {
+        // the implicit Euler step from rest of M q'' = f(q, q', s), s' = g: q' = dq / tau,
+        // q'' = dq / tau^2, so J - [[M / tau^2 + C / tau, 0], [-Gv / tau, I / tau]]
         std::vector<Eigen::Triplet<double>> shift;
         for (int i = 0; i < n_ + ns_; ++i)
-          if (!held_[static_cast<size_t>(i)])
-            shift.emplace_back(i, i, i < n_ ? -pseudo_mass_[i] / (tau * tau) : -1.0 / tau);
+          shift.emplace_back(i, i, i < n_ ? -pseudo_mass_[i] / (tau * tau) : -1.0 / tau);
         SparseMatrix diagonal(n_ + ns_, n_ + ns_);
         diagonal.setFromTriplets(shift.begin(), shift.end());
-        jac = jac + diagonal;
+        jac = jac + diagonal + damping / tau;
       }
+      jac = HoldUnknowns(jac, held_);
       lu_.compute(jac);
       VectorX step;
       if (lu_.info() == Eigen::Success) step = lu_.solve(-r);

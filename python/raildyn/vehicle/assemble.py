@@ -108,7 +108,9 @@ def lateral_damper_height(s) -> float:
 
 def static_equilibrium(model: Model, vehicle: Vehicle, state: State | None = None) -> State:
     """The vehicle at rest under gravity and its static loads (Vehicle.held_coordinates held),
-    from `state` (default: :func:`seated_state`)."""
+    from `state` (default: :func:`seated_state`), on any track: on a flexible one the rail points
+    are frozen where they are at the state's time and the track settles with the car
+    (docs/engine.md, "Static equilibrium")."""
     return equilibrium(model, state if state is not None else seated_state(model, vehicle),
                        held=vehicle.held_coordinates)
 
