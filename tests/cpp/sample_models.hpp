@@ -12,8 +12,10 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "raildyn/body/body.hpp"
+#include "raildyn/contact/wheel_rail_contact.hpp"
 #include "raildyn/force/harmonic_force.hpp"
 #include "raildyn/force/spring_damper.hpp"
 #include "raildyn/model/model_builder.hpp"
@@ -114,6 +116,22 @@ inline std::shared_ptr<const Model> Absorber(const AbsorberParams& p = {}) {
     b.AddForceElement(std::make_shared<HarmonicForce>("fan_excitation", main_cg, f));
   }
   return b.Finalize();
+}
+
+/// A wheel-rail contact on a flat table (no contact angle, no drop, radius 0.46 m, arm 0.75 m,
+/// constant compliance and ellipse over -6 to 6 mm of shift) between `rail` (i) and `axle` (j)
+/// at `speed` [m/s] (0: the model's travel).
+inline std::shared_ptr<WheelRailContact> FlatContact(const std::string& name, MarkerIndex rail, MarkerIndex axle,
+                                                     double speed) {
+  WheelRailContactParams p;
+  p.speed = speed;
+  p.table.y = {-0.006, 0.0, 0.006};
+  p.table.arm = {0.75, 0.75, 0.75};
+  p.table.radius = {0.46, 0.46, 0.46};
+  p.table.angle = p.table.roll0 = p.table.drop0 = p.table.rail_u = {0.0, 0.0, 0.0};
+  p.table.compliance = {4e-8, 4e-8, 4e-8};
+  p.table.a1 = p.table.b1 = {1.3e-4, 1.3e-4, 1.3e-4};
+  return std::make_shared<WheelRailContact>(name, std::vector<MarkerIndex>{rail, axle}, p);
 }
 
 }  // namespace raildyn::samples

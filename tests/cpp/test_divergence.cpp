@@ -255,15 +255,7 @@ TEST(Divergence, OverflowAtTheContactInARunIsADivergence) {
   const MarkerIndex ground = b.AddGroundMarker("ground", Vector3::Zero());
   b.AddForceElement(std::make_shared<SpringDamper>("stiff", ground, axle, samples::VerticalSpringDamper(1e10, 0.0)));
   const MarkerIndex rail = b.AddGroundMarker("rail", Vector3(0.0, 0.75, 0.0));
-  WheelRailContactParams p;
-  p.speed = 20.0;
-  p.table.y = {-0.006, 0.0, 0.006};
-  p.table.arm = {0.75, 0.75, 0.75};
-  p.table.radius = {0.46, 0.46, 0.46};
-  p.table.angle = p.table.roll0 = p.table.drop0 = p.table.rail_u = {0.0, 0.0, 0.0};
-  p.table.compliance = {4e-8, 4e-8, 4e-8};
-  p.table.a1 = p.table.b1 = {1.3e-4, 1.3e-4, 1.3e-4};
-  b.AddForceElement(std::make_shared<WheelRailContact>("contact", std::vector<MarkerIndex>{rail, axle}, p));
+  b.AddForceElement(samples::FlatContact("contact", rail, axle, 20.0));
   const auto model = b.Finalize();
   IntegratorOptions o = Zhai(1e-3);
   o.divergence_limit = std::numeric_limits<double>::infinity();

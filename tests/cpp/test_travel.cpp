@@ -21,19 +21,7 @@ namespace {
 
 bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
-// A contact on a flat table (angle 0) at `speed` (0: the model's travel).
-std::shared_ptr<WheelRailContact> FlatContact(const std::string& name, MarkerIndex rail, MarkerIndex axle,
-                                              double speed) {
-  WheelRailContactParams p;
-  p.speed = speed;
-  p.table.y = {-0.006, 0.0, 0.006};
-  p.table.arm = {0.75, 0.75, 0.75};
-  p.table.radius = {0.46, 0.46, 0.46};
-  p.table.angle = p.table.roll0 = p.table.drop0 = p.table.rail_u = {0.0, 0.0, 0.0};
-  p.table.compliance = {4e-8, 4e-8, 4e-8};
-  p.table.a1 = p.table.b1 = {1.3e-4, 1.3e-4, 1.3e-4};
-  return std::make_shared<WheelRailContact>(name, std::vector<MarkerIndex>{rail, axle}, p);
-}
+using samples::FlatContact;
 
 // A 1 m beam line of two nodes (w, psi each; no stiffness: only the marker kinematics matter).
 Structure Beam() {
