@@ -41,18 +41,140 @@ class VehicleSpec(_Strict):
     overrides: dict[str, Any] = Field(default_factory=dict)
 
 
+NonNegative = Annotated[float, Field(ge=0.0)]
+Count = Annotated[int, Field(ge=1, le=400)]
+
+
+class _Parameters(_Strict):
+    """A group of track parameters filling one of ``raildyn.track``'s dataclasses: each field left
+    out keeps the dataclass's default (docs/track.md gives the values and their sources)."""
+
+    def build(self, dataclass):
+        return dataclass(**self.model_dump(exclude_none=True))
+
+
+class FastenerSpec(_Parameters):
+    """Rail pad and fastener per support (``raildyn.track.FastenerParameters``): vertical and
+    (rails in 3D) lateral stiffness [N/m] and damping [N s/m], the pad's width [m] for its roll
+    restraint. Fastened and slab track."""
+
+    stiffness: Positive | None = None
+    damping: NonNegative | None = None
+    lateral_stiffness: NonNegative | None = None
+    lateral_damping: NonNegative | None = None
+    pad_width: Annotated[float, Field(gt=0.0, le=0.5)] | None = None
+
+
+class SlabSpec(_Parameters):
+    """The track slab (``raildyn.track.SlabParameters``, CRTS II by default): its size [m], the
+    joint gap [m], concrete E [Pa], nu and density [kg/m^3], modal damping ratio, fasteners per
+    rail and slab, the rail seats' lateral offset [m], the highest elastic mode kept [Hz] and the
+    plate mesh (elements along, across; at most 80 x 32)."""
+
+    length: Annotated[float, Field(gt=0.5, le=30.0)] | None = None
+    width: Annotated[float, Field(gt=0.5, le=10.0)] | None = None
+    thickness: Annotated[float, Field(gt=0.01, le=2.0)] | None = None
+    gap: Annotated[float, Field(ge=0.0, le=1.0)] | None = None
+    youngs_modulus: Positive | None = None
+    poisson_ratio: Annotated[float, Field(ge=0.0, lt=0.5)] | None = None
+    density: Positive | None = None
+    damping_ratio: Annotated[float, Field(ge=0.0, lt=1.0)] | None = None
+    fasteners: Annotated[int, Field(ge=1, le=50)] | None = None
+    rail_offset: Positive | None = None
+    max_frequency: Annotated[float, Field(gt=0.0, le=5000.0)] | None = None
+    mesh: tuple[Annotated[int, Field(ge=2, le=80)], Annotated[int, Field(ge=2, le=32)]] | None = None
+
+
+class MortarSpec(_Parameters):
+    """The CA mortar under each slab (``raildyn.track.MortarParameters``): stiffness and damping
+    per unit area [N/m^3, N s/m^3], lumped on a grid of points (along, across; at most 40 x 10)."""
+
+    stiffness: Positive | None = None
+    damping: NonNegative | None = None
+    grid: tuple[Annotated[int, Field(ge=1, le=40)], Annotated[int, Field(ge=1, le=10)]] | None = None
+
+
+class BallastSpec(_Parameters):
+    """Zhai's sleeper-ballast-subgrade support per rail and sleeper
+    (``raildyn.track.BallastedSupport``): rail pad, half sleeper [kg], ballast block [kg] and
+    subgrade stiffness [N/m] and damping [N s/m], the shear coupling of neighbouring ballast
+    blocks, and (rails in 3D) the pad's lateral values and the sleeper's lateral resistance."""
+
+    pad_stiffness: Positive | None = None
+    pad_damping: NonNegative | None = None
+    sleeper_mass: Positive | None = None
+    ballast_mass: Positive | None = None
+    ballast_stiffness: Positive | None = None
+    ballast_damping: NonNegative | None = None
+    subgrade_stiffness: Positive | None = None
+    subgrade_damping: NonNegative | None = None
+    shear_stiffness: NonNegative | None = None
+    shear_damping: NonNegative | None = None
+    pad_lateral_stiffness: NonNegative | None = None
+    pad_lateral_damping: NonNegative | None = None
+    pad_width: Annotated[float, Field(gt=0.0, le=0.5)] | None = None
+    ballast_lateral_stiffness: NonNegative | None = None
+    ballast_lateral_damping: NonNegative | None = None
+
+
+#: the parameter groups each track kind builds from (any other group given is an error)
+TRACK_GROUPS = {"rigid": (), "fastened": ("fastener",), "ballasted": ("ballast",),
+                "slab": ("fastener", "slab", "mortar")}
+
+
 class TrackSpec(_Strict):
     """The track: ``rigid``, ``fastened`` (rails on discrete fasteners), ``ballasted`` (Zhai's
     sleeper-ballast-subgrade layers) or ``slab`` (CRTS II slabs on CA mortar), the rail section,
     elements per fastener span, and the travelling window: ``window`` spans (fastened, ballasted)
-    or slabs (slab), long enough for the car (docs/track.md)."""
+    or slabs (slab), long enough for the car (docs/track.md). The track's parameters come in
+    groups (`fastener`, `slab`, `mortar`, `ballast`), each used by the kinds in TRACK_GROUPS;
+    `support_spacing` is the fastener or sleeper spacing of fastened and ballasted track (on slab
+    track it follows from the slab: its period over its fasteners)."""
 
     kind: Literal["rigid", "fastened", "ballasted", "slab"] = "slab"
     rail: str = "UIC60"
     elements_per_span: int = Field(4, ge=1, le=16)
     window: int | None = Field(None, ge=1, le=10000)
-    fastener_stiffness: Positive = 60e6
-    fastener_damping: Positive = 50e3
+    support_spacing: Annotated[float, Field(ge=0.3, le=1.5)] | None = None
+    fastener: FastenerSpec | None = None
+    slab: SlabSpec | None = None
+    mortar: MortarSpec | None = None
+    ballast: BallastSpec | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _former_fields(cls, data):
+        if isinstance(data, dict):
+            for old in ("fastener_stiffness", "fastener_damping"):
+                if old in data:
+                    raise ValueError(f"field '{old}' is no longer read: give track.fastener.{old.split('_')[1]} "
+                                     "(it applies to fastened and slab track)")
+        return data
+
+    @model_validator(mode="after")
+    def _groups_of_the_kind(self):
+        used = TRACK_GROUPS[self.kind]
+        for group in ("fastener", "slab", "mortar", "ballast"):
+            if getattr(self, group) is not None and group not in used:
+                raise ValueError(f"field '{group}' is given for {self.kind} track, which does not use it: expected "
+                                 f"only {', '.join(used) or 'no parameter group'} there")
+        if self.support_spacing is not None and self.kind not in ("fastened", "ballasted"):
+            raise ValueError(f"field 'support_spacing' is given for {self.kind} track: expected it on fastened or "
+                             "ballasted track only (a slab's fastener spacing is its period over its fasteners)")
+        return self
+
+    def parameters(self, group: str, dataclass):
+        """The `group`'s dataclass (its defaults where the case leaves a field out)."""
+        spec = getattr(self, group)
+        return spec.build(dataclass) if spec is not None else dataclass()
+
+    @property
+    def spacing(self) -> float:
+        """The fastener or sleeper spacing of fastened and ballasted track [m]."""
+        return self.support_spacing if self.support_spacing is not None else DEFAULT_SUPPORT_SPACING
+
+
+DEFAULT_SUPPORT_SPACING = 0.6  #: [m] fastened and ballasted track
 
 
 class ProfilesSpec(_Strict):
@@ -311,7 +433,10 @@ def _build(case: Case) -> BuiltCase:
     start_x, n, trigger = 0.0, 0, 0.0
     if case.track.kind != "rigid":
         n = case.track.window or WINDOWS[case.track.kind]
-        period = track.SlabParameters().period if case.track.kind == "slab" else 0.6
+        if case.track.kind == "slab":
+            period = case.track.parameters("slab", track.SlabParameters).period
+        else:
+            period = case.track.spacing
         trigger = window_trigger(p, n * period, period)
         start_x = trigger - period
     rough = _irregularity(case, p, start_x)
@@ -324,6 +449,9 @@ def _build(case: Case) -> BuiltCase:
             rails = track.rigid_rails()
         elif kind == "slab":
             built_track = track.add_slab_track(b, "track", section, slabs=n,
+                                               fastener=case.track.parameters("fastener", track.FastenerParameters),
+                                               slab=case.track.parameters("slab", track.SlabParameters),
+                                               mortar=case.track.parameters("mortar", track.MortarParameters),
                                                elements_per_span=case.track.elements_per_span)
             rails = built_track.rails
             window_args = {"period_spans": built_track.period_spans, "bodies": [("track_slab", 1)],
@@ -331,13 +459,12 @@ def _build(case: Case) -> BuiltCase:
         else:
             rails = []
             for name, y in (("left_rail", -0.75), ("right_rail", 0.75)):
-                rail = track.add_rail(b, name, section, spans=n, spacing=0.6,
+                rail = track.add_rail(b, name, section, spans=n, spacing=case.track.spacing,
                                       elements_per_span=case.track.elements_per_span, y=y)
                 if kind == "ballasted":
-                    track.add_ballasted_supports(b, rail, track.BallastedSupport())
+                    track.add_ballasted_supports(b, rail, case.track.parameters("ballast", track.BallastedSupport))
                 else:
-                    track.add_fasteners(b, rail, track.FastenerParameters(case.track.fastener_stiffness,
-                                                                          case.track.fastener_damping))
+                    track.add_fasteners(b, rail, case.track.parameters("fastener", track.FastenerParameters))
                 rails.append(rail)
             built_track = rails
             window_args = {"trigger_x": trigger}

@@ -49,12 +49,68 @@ def test_case_round_trips_through_yaml_and_toml(tmp_path):
     ("outputs: {channels: [{kind: acceleration}]}\n", r"field 'outputs.channels\[0\].target' = .*Field required"),
     ("colour: red\n", r"field 'colour' = 'red': Extra inputs are not permitted"),
     ("run: {distance: 1.0e9}\n", r"expected at most 1e\+06 m per run"),
+    ("track: {kind: slab, fastener_stiffness: 3.0e7}\n", r"'fastener_stiffness' is no longer read: give "
+                                                        r"track.fastener.stiffness"),
+    ("track: {kind: fastened, slab: {thickness: 0.3}}\n", r"field 'slab' is given for fastened track, which does "
+                                                          r"not use it: expected only fastener there"),
+    ("track: {kind: slab, support_spacing: 0.6}\n", r"'support_spacing' is given for slab track"),
+    ("track: {kind: slab, slab: {mesh: [400, 400]}}\n", r"field 'track.slab.mesh\[0\]' = 400: Input should be less "
+                                                        r"than or equal to 80"),
+    ("track: {kind: slab, mortar: {stiffness: -1}}\n", r"field 'track.mortar.stiffness' = -1: Input should be "
+                                                       r"greater than 0"),
 ])
 def test_case_errors_name_the_field_path(tmp_path, text, message):
     path = tmp_path / "bad.yaml"
     path.write_text(text)
     with pytest.raises(rd.ModelError, match=message):
         Case.from_file(path)
+
+
+def test_slab_track_parameters_reach_the_model():
+    """track.fastener, track.slab and track.mortar reach the slab track: at the settled start each
+    fastener's force over its compression (rail node less slab seat) is the case's pad stiffness
+    (1e-6; it was ignored on slab track before), the slab's period sets the fastener spacing,
+    and the mortar carries the weight of car and track (global balance, 1e-6)."""
+    from raildyn.verification.statics import total_weight
+
+    case = _short(_flagship(), "slab", distance=10.0).override({"track": {
+        "window": 7, "fastener": {"stiffness": 35e6, "damping": 40e3}, "slab": {"length": 5.6, "fasteners": 9},
+        "mortar": {"stiffness": 6e8}}})
+    built = case.build()
+    track_ = built.track
+    assert track_.slab.period == pytest.approx(5.65) and track_.rails[0].spacing == pytest.approx(5.65 / 9)
+    assert track_.mortar_parameters.stiffness == 6e8
+    rail = track_.rails[1]
+    seat = {j: f"{track_.slabs[j // 9]}_seat1_{j % 9}" for j in range(len(rail.support_nodes))}
+    lead = int(np.argmin(np.abs(np.asarray(rail.x)[np.asarray(rail.support_nodes)] - built.vehicle.wheelset_x[0])))
+    names = [f"{rail.name}_fastener{lead}", f"{rail.name}_support{lead}", seat[lead]]
+    channels = [rd.sensors.force(names[0], "fz"), rd.sensors.displacement(names[1], "z"),
+                rd.sensors.displacement(names[2], "z")]
+    mortar = [m for slab in track_.mortar for m in slab]
+    r = rd.simulate(built.model, 0.0, channels + [rd.sensors.force(m, "fz") for m in mortar],
+                    initial_state=built.start)
+    v = {k: float(r.dataset[k].values[0]) for k in r.dataset.data_vars}
+    compression = v[f"{names[1]}.dis_z"] - v[f"{names[2]}.dis_z"]
+    assert v[f"{names[0]}.fz"] > 30e3  # under the leading wheel
+    assert v[f"{names[0]}.fz"] / compression == pytest.approx(35e6, rel=1e-6)
+    assert sum(v[f"{m}.fz"] for m in mortar) == pytest.approx(total_weight(built.model), rel=1e-6)
+
+
+def test_ballasted_and_fastened_track_parameters_reach_the_model():
+    """track.ballast (Zhai's layers) and track.support_spacing reach the model: the sleepers are
+    the case's spacing apart, and with half sleepers of 150 kg instead of Zhai's 125.5 kg the
+    model weighs 2 n (150 - 125.5) g more, n sleepers per rail (a hand count, 1e-9)."""
+    from raildyn.verification.statics import total_weight
+
+    base = _short(_flagship(), "ballasted", distance=5.0).override({"track": {"window": None,
+                                                                              "support_spacing": 0.625}})
+    heavy = base.override({"track": {"ballast": {"sleeper_mass": 150.0}}})
+    built, reference = heavy.build(), base.build()
+    n = len(built.track[0].support_nodes)
+    assert built.track[0].spacing == pytest.approx(0.625)
+    assert total_weight(built.model) - total_weight(reference.model) == pytest.approx(2 * n * 24.5 * 9.81, rel=1e-9)
+    fastened = _short(_flagship(), "fastened", distance=5.0).override({"track": {"fastener": {"stiffness": 4e7}}})
+    assert fastened.track.parameters("fastener", rd.track.FastenerParameters).stiffness == 4e7
 
 
 def test_vehicle_overrides_are_validated_with_their_path(tmp_path):
