@@ -195,7 +195,8 @@ class IrregularitySpec(_Strict):
     """Track irregularity (docs/irregularity.md): a realisation of a spectrum (``tbt3352``: the
     Chinese ballastless high-speed spectrum; ``german_low`` / ``german_high``) with a `seed`, a
     wavelength `band` [m] and a sampling `step` [m], or a measured file (`file`, CSV; `unit`
-    when its columns carry none)."""
+    when its columns carry none). `lead_in` and `lead_out` [m]: irregularity-free lengths at the
+    start and the end of the leading wheel's run, each faded over `taper` [m] (a raised cosine)."""
 
     spectrum: Literal["tbt3352", "german_low", "german_high"] | None = "tbt3352"
     file: str | None = None
@@ -203,6 +204,9 @@ class IrregularitySpec(_Strict):
     seed: int = Field(1, ge=0)
     band: tuple[Positive, Positive] = (1.0, 120.0)
     step: float = Field(0.1, gt=0.0, le=1.0)
+    lead_in: float = Field(0.0, ge=0.0, le=MAX_RUN_DISTANCE)
+    lead_out: float = Field(0.0, ge=0.0, le=MAX_RUN_DISTANCE)
+    taper: float = Field(10.0, ge=0.0, le=1000.0)
 
     @model_validator(mode="after")
     def _one_source(self):
@@ -505,12 +509,25 @@ def _irregularity(case: Case, p, start_x: float):
     from raildyn.vehicle import wheelset_positions
 
     if spec.file is not None:
-        return irregularity.read_irregularity(spec.file, unit=spec.unit, step=spec.step)
-    xs = wheelset_positions(p)
-    first = start_x - (xs[0] - xs[-1]) - 5.0
-    length = max(case.run.distance + (xs[0] - xs[-1]) + 10.0, 2.0 * spec.band[1])
-    return irregularity.synthesize(spec.spectrum, length, step=spec.step, band=tuple(spec.band), seed=spec.seed,
-                                   start=first)
+        rough = irregularity.read_irregularity(spec.file, unit=spec.unit, step=spec.step)
+    else:
+        xs = wheelset_positions(p)
+        first = start_x - (xs[0] - xs[-1]) - 5.0
+        length = max(case.run.distance + (xs[0] - xs[-1]) + 10.0, 2.0 * spec.band[1])
+        rough = irregularity.synthesize(spec.spectrum, length, step=spec.step, band=tuple(spec.band), seed=spec.seed,
+                                        start=first)
+    if spec.lead_in == 0.0 and spec.lead_out == 0.0:
+        return rough
+    end = start_x + case.run.distance  # where the leading wheel ends
+    faded = (spec.lead_in + spec.taper if spec.lead_in > 0 else 0.0) + \
+        (spec.lead_out + spec.taper if spec.lead_out > 0 else 0.0)
+    if faded > case.run.distance:
+        raise ModelError(f"case: fields 'irregularity.lead_in' = {spec.lead_in:g} m, 'lead_out' = {spec.lead_out:g} m "
+                         f"and 'taper' = {spec.taper:g} m leave no irregular track in the run of "
+                         f"{case.run.distance:g} m: expected lead_in + lead_out + their tapers <= run.distance")
+    lead_in = (start_x + spec.lead_in, start_x + spec.lead_in + spec.taper) if spec.lead_in > 0 else (-np.inf, -np.inf)
+    lead_out = (end - spec.lead_out - spec.taper, end - spec.lead_out) if spec.lead_out > 0 else (None, None)
+    return rough.tapered(*lead_in, *lead_out)
 
 
 def window_trigger(p, window_length: float, period: float) -> float:

@@ -66,6 +66,34 @@ def test_case_errors_name_the_field_path(tmp_path, text, message):
         Case.from_file(path)
 
 
+def test_irregularity_lead_in_and_lead_out_are_smooth():
+    """irregularity.lead_in / lead_out / taper (seed 004's irregularity-free ends): over a 100 m
+    run the rails are smooth from behind the trailing wheel to 20 m past the leading wheel's start
+    and over the last 15 m of its run, whole from 25 m to 20 m before the end, and the
+    contacts read zero irregularity while the leading wheel is in the lead-in; a lead-in and a
+    lead-out longer than the run are refused."""
+    from raildyn.case import _irregularity
+
+    case = _short(_flagship(), distance=100.0, rough=True)
+    tapered = case.override({"irregularity": {"lead_in": 20.0, "lead_out": 15.0, "taper": 5.0}})
+    p = case.vehicle_parameters()
+    whole, faded = _irregularity(case, p, 0.0), _irregularity(tapered, p, 0.0)
+    x = whole.distance
+    for side in ("left", "right"):
+        z, y = (np.asarray(v) for v in faded.at(x, side))
+        z0, y0 = (np.asarray(v) for v in whole.at(x, side))
+        smooth, full = (x <= 20.0) | (x >= 85.0), (x >= 25.0) & (x <= 80.0)
+        assert np.all(z[smooth] == 0.0) and np.all(y[smooth] == 0.0)
+        assert np.array_equal(z[full], z0[full]) and np.array_equal(y[full], y0[full])
+    built = tapered.build()
+    r = rd.simulate(built.model, 0.15, [rd.sensors.force(c, "irregularity_z") for c in built.vehicle.contacts[:2]],
+                    initial_state=built.start, integrator=tapered.integrator(), output_rate=200.0)
+    assert all(np.all(r.dataset[k].values == 0.0) for k in r.dataset.data_vars)
+    with pytest.raises(rd.ModelError, match=r"'irregularity.lead_in' = 60 m, 'lead_out' = 40 m and 'taper' = 10 m "
+                                            r"leave no irregular track"):
+        case.override({"irregularity": {"lead_in": 60.0, "lead_out": 40.0}}).build()
+
+
 def test_slab_track_parameters_reach_the_model():
     """track.fastener, track.slab and track.mortar reach the slab track: at the settled start each
     fastener's force over its compression (rail node less slab seat) is the case's pad stiffness

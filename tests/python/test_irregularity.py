@@ -86,6 +86,32 @@ def test_synthesis_is_reproducible_and_seeded_per_channel():
     assert "tbt3352" in a.source and "seed 7" in a.source
 
 
+def test_a_tapered_irregularity_is_zero_in_its_lead_zones_and_whole_between():
+    """Irregularity.tapered: zero before `smooth_until` and after `smooth_from` (exactly), the
+    untapered values between `full_from` and `full_until` (exactly), and in each taper the raised
+    cosine's closed form 0.5 (1 - cos(pi s)) times the untapered value (1e-12); refused when the
+    points are out of order."""
+    rough = irr.synthesize("tbt3352", 300.0, step=0.25, seed=3, start=-50.0)
+    faded = rough.tapered(0.0, 20.0, 180.0, 200.0)
+    x = rough.distance
+    for name in ("left_vertical", "right_vertical", "left_lateral", "right_lateral"):
+        a, b = getattr(rough, name), getattr(faded, name)
+        assert np.all(b[(x <= 0.0) | (x >= 200.0)] == 0.0)
+        whole = (x >= 20.0) & (x <= 180.0)
+        assert np.array_equal(b[whole], a[whole])
+        up, down = (x > 0) & (x < 20), (x > 180) & (x < 200)
+        np.testing.assert_allclose(b[up], 0.5 * (1 - np.cos(np.pi * x[up] / 20.0)) * a[up], rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(b[down], 0.5 * (1 + np.cos(np.pi * (x[down] - 180.0) / 20.0)) * a[down],
+                                   rtol=1e-12, atol=1e-15)
+    only_in = rough.tapered(10.0, 10.0)  # no taper, no lead-out
+    assert np.all(only_in.vertical[x < 10.0] == 0.0) and np.array_equal(only_in.vertical[x >= 10.0],
+                                                                       rough.vertical[x >= 10.0])
+    with pytest.raises(rd.ModelError, match="the taper's points"):
+        rough.tapered(20.0, 10.0)
+    with pytest.raises(rd.ModelError, match="the taper's points"):
+        rough.tapered(0.0, 10.0, 50.0)
+
+
 def test_synthesis_keeps_the_band():
     """A flat spectrum in a 5-10 m band: the realisation's periodogram has (almost) nothing outside
     2 bins of the band, and the variance is the band integral."""

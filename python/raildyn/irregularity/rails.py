@@ -240,6 +240,36 @@ class Irregularity:
         left, right = self.at(x, "left"), self.at(x, "right")
         return Irregularity(start, step, left[0], right[0], left[1], right[1], self.name, self.source, self.seed)
 
+    def tapered(self, smooth_until: float, full_from: float, full_until: float | None = None,
+                smooth_from: float | None = None) -> Irregularity:
+        """The same irregularity faded in and out along the track: zero up to `smooth_until` [m],
+        a raised cosine 0.5 (1 - cos(pi s)) up to full at `full_from`, full to `full_until`, down
+        to zero at `smooth_from` and zero after (the last two default to no fade-out): an
+        irregularity-free lead-in and lead-out with a taper (seed 004's 30 m ends). The first two
+        both -inf: no fade-in."""
+        end = np.inf if full_until is None else float(full_until)
+        stop = np.inf if smooth_from is None else float(smooth_from)
+        points = (float(smooth_until), float(full_from), end, stop)
+        no_fade_in = points[0] == points[1] == -np.inf
+        if not ((no_fade_in or all(np.isfinite(v) for v in points[:2])) and not any(np.isnan(points))
+                and points[0] <= points[1] <= points[2] <= points[3] and (full_until is None) == (smooth_from is None)):
+            raise ModelError(f"irregularity '{self.name}': the taper's points {points} m are invalid: expected "
+                             "smooth_until <= full_from <= full_until <= smooth_from (the last two both given or "
+                             "neither)")
+        x = self.distance
+
+        def ramp(a: float, b: float) -> np.ndarray:  # 0 up to a, 1 from b, a raised cosine between
+            if b <= a:
+                return (x >= b).astype(float)
+            s = np.clip((x - a) / (b - a), 0.0, 1.0)
+            return 0.5 * (1.0 - np.cos(np.pi * s))
+
+        weight = ramp(points[0], points[1])
+        if np.isfinite(stop):
+            weight = weight * (1.0 - ramp(points[2], points[3]))
+        return Irregularity(self.start, self.step, *(weight * getattr(self, k) for k in _RAIL_FIELDS), self.name,
+                            self.source, self.seed)
+
     # engine ---------------------------------------------------------------------------------
     def core_rail(self, side: str):
         """The engine's table of rail `side` (one object per rail, shared by every contact on it)."""
