@@ -12,7 +12,7 @@ from raildyn import _core
 from raildyn.model import Model, ModelBuilder, ModalBodySpec, InterfaceNodeSpec, State
 from raildyn import sensors
 from raildyn.simulate import Result, simulate, IntegratorSettings
-from raildyn.results import open_results
+from raildyn.results import model_description, open_results
 from raildyn.analysis import equilibrium, linearize, modes, Mode, frequency_response
 
 __version__: str = _core.__version__
@@ -35,6 +35,7 @@ __all__ = [
     "frequency_response",
     "linearize",
     "modes",
+    "model_description",
     "open_results",
     "sensors",
     "simulate",

@@ -3,7 +3,10 @@
 Layout: dimension ``time`` (unlimited), coordinate variable ``time`` [s], one variable per
 channel with attributes ``units`` and ``long_name``; global attributes ``raildyn_version``,
 ``status`` (running, completed, stopped, interrupted, diverged, failed), ``message``, ``integrator``,
-``solver_<statistic>`` and ``model`` (JSON); ``samples`` and ``t_reached`` (the last sample's
+``solver_<statistic>`` and ``model`` (JSON: the model's counts of bodies, markers, force elements,
+coordinates and internal states; the whole description, every name, is the attribute
+``description`` of the group ``model``, read by :func:`model_description`, so that it does not
+flood the dataset's attributes); ``samples`` and ``t_reached`` (the last sample's
 time); a diverged run adds ``failure_time``, ``failure_component``, ``failure_hint`` and
 ``failure_state`` (JSON: the offending values by name). The file is synchronised after every chunk and
 closed properly on failure, so a failed run's file is valid up to the failure.
@@ -26,7 +29,7 @@ class NetCDFSink:
     """Appends chunks of samples to a netCDF4 file."""
 
     def __init__(self, path: str | Path, channels: Sequence[tuple[str, str, str]], attributes: Mapping[str, object],
-                 chunk_size: int):
+                 chunk_size: int, groups: Mapping[str, Mapping[str, object]] | None = None):
         import netCDF4  # imported here: only runs that write files need it
 
         self.path = Path(path)
@@ -49,6 +52,10 @@ class NetCDFSink:
         self.last_time: float | None = None
         self.set_attributes({"created": _dt.datetime.now(_dt.timezone.utc).isoformat(), "status": "running",
                              **attributes})
+        for group, group_attributes in (groups or {}).items():  # large descriptions, out of the root's attributes
+            target = self._ds.createGroup(group)
+            for key, value in group_attributes.items():
+                target.setncattr(key, json.dumps(value) if isinstance(value, (dict, list, tuple)) else value)
         self._ds.sync()
 
     def set_attributes(self, attributes: Mapping[str, object]) -> None:
@@ -113,6 +120,22 @@ class MemorySink:
         attrs = {k: (json.dumps(v) if isinstance(v, (dict, list, tuple)) else v) for k, v in self.attributes.items()}
         return xr.Dataset(data, coords={"time": ("time", times, {"units": "s", "long_name": "simulated time"})},
                           attrs=attrs)
+
+
+def model_description(path: str | Path) -> dict:
+    """The whole description of the model a results file was computed with (bodies with their
+    offsets, dofs and masses, markers, force elements, coordinates, internal states:
+    ``Model.describe()``), from the file's group ``model``."""
+    import netCDF4
+
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"results file '{path}' does not exist")
+    with netCDF4.Dataset(path, "r") as ds:
+        if "model" not in ds.groups or "description" not in ds.groups["model"].ncattrs():
+            raise ModelError(f"results file '{path}': field 'model' has no description: expected a file written by "
+                             "raildyn.simulate")
+        return json.loads(ds.groups["model"].getncattr("description"))
 
 
 def open_results(path: str | Path) -> xr.Dataset:

@@ -153,11 +153,12 @@ def simulate(
         "integrator_settings": settings.model_dump(),
         "output_rate": float(output_rate),
         "t_end": float(t_end),
-        "model": model.describe(),
+        "model": model.describe(max_items=0),  # the counts; the whole description in the file's group "model"
         **(attributes or {}),
     }
     channels = sim.channels
-    sink = NetCDFSink(path, channels, attrs, chunk_size) if path is not None else MemorySink(channels, attrs)
+    sink = NetCDFSink(path, channels, attrs, chunk_size, groups={"model": {"description": model.describe()}}) \
+        if path is not None else MemorySink(channels, attrs)
     core_state = state.to_core()
 
     def on_chunk(times: np.ndarray, values: np.ndarray) -> None:

@@ -178,6 +178,27 @@ rd.simulate(m, 1e6, [sensors.coordinate("m0.z")], integrator={{"method": "zhai",
     assert ds.sizes["time"] >= 100
 
 
+def test_the_model_description_is_in_its_group_not_in_the_attributes(tmp_path):
+    """A model of 200 bodies: the dataset's ``model`` attribute holds only the counts (under 300
+    characters, whatever the model's size), and raildyn.model_description(path) gives the whole
+    description (every body with its mass, every coordinate) back from the file's group."""
+    import json
+
+    m = samples.chain(200, 100.0, 1e6)
+    rd.simulate(m, 0.01, [sensors.coordinate("m0.z")], integrator={"method": "zhai", "step": 1e-4},
+                path=tmp_path / "chain.nc")
+    ds = rd.open_results(tmp_path / "chain.nc")
+    summary = json.loads(ds.attrs["model"])
+    assert len(ds.attrs["model"]) < 300 and summary["bodies"] == 200 and summary["coordinates"] == 200
+    whole = rd.model_description(tmp_path / "chain.nc")
+    assert len(whole["bodies"]) == 200 and whole["coordinates"] == m.coordinate_names
+    assert whole["bodies"]["m0"]["mass"] == pytest.approx(100.0)
+    with pytest.raises(rd.ModelError, match="has no description"):
+        bare = tmp_path / "bare.nc"
+        ds.drop_vars(list(ds.data_vars)).to_netcdf(bare)
+        rd.model_description(bare)
+
+
 def test_chunk_size_and_reserved_names_are_bounded(oscillator):
     with pytest.raises(rd.ModelError, match=r"chunk_size.*1 to 1000000"):
         rd.simulate(oscillator, 0.1, _channels(), chunk_size=10**9)
