@@ -241,11 +241,14 @@ class LoadsSpec(_Strict):
 
 
 class SensorSpec(_Strict):
-    """One output channel: ``kind`` displacement / velocity / acceleration of a marker, force of
-    an element (its output), or coordinate; ``target`` the marker, element or coordinate name;
-    ``component`` x, y, z (rx, ry, rz) or the element's output."""
+    """One output channel: ``kind`` displacement / velocity / acceleration of a marker (e.g. an
+    equipment's centre of gravity, ``<equipment>_cg``), force of an element (its output), a
+    coordinate, its rate or its acceleration (``coordinate``, ``coordinate_rate``,
+    ``coordinate_acceleration``), or an internal state; ``target`` the marker, element,
+    coordinate or state name; ``component`` x, y, z (rx, ry, rz) or the element's output."""
 
-    kind: Literal["displacement", "velocity", "acceleration", "force", "coordinate"]
+    kind: Literal["displacement", "velocity", "acceleration", "force", "coordinate", "coordinate_rate",
+                  "coordinate_acceleration", "internal_state"]
     target: str
     component: str = ""
     name: str | None = None
@@ -551,8 +554,11 @@ def _sensor(s: SensorSpec):
 
     if s.kind == "force":
         return sensors.force(s.target, s.component, s.name)
-    if s.kind == "coordinate":
-        return sensors.coordinate(s.target, s.name)
+    if s.kind in ("coordinate", "coordinate_rate", "coordinate_acceleration", "internal_state"):
+        if s.component:
+            raise ModelError(f"case: field 'outputs.channels' = {s.target!r}: a {s.kind} channel has no component "
+                             f"(given {s.component!r}): expected none")
+        return getattr(sensors, s.kind)(s.target, s.name)
     return getattr(sensors, s.kind)(s.target, s.component, s.name)
 
 

@@ -94,6 +94,33 @@ def test_irregularity_lead_in_and_lead_out_are_smooth():
         case.override({"irregularity": {"lead_in": 60.0, "lead_out": 40.0}}).build()
 
 
+def test_case_channels_reach_any_marker_and_coordinate():
+    """outputs.channels: the equipment's centre-of-gravity marker's vertical acceleration equals
+    its body's coordinate acceleration (the marker sits at the body's reference point: identity,
+    1e-9 relative), a coordinate's rate and an internal state are channels too, and a
+    component on a coordinate channel is refused."""
+    case = _short(_flagship(), distance=10.0, rough=True)
+    equipment = case.vehicle_parameters().equipment[0].name
+    channels = [{"kind": "acceleration", "target": f"{equipment}_cg", "component": "z"},
+                {"kind": "coordinate_acceleration", "target": f"{equipment}.z"},
+                {"kind": "coordinate_rate", "target": f"{equipment}.y"}]
+    built = case.override({"outputs": {"standard": False, "channels": channels}}).build()
+    states = built.model.internal_state_names
+    assert states
+    built = case.override({"outputs": {"standard": False, "channels": channels + [
+        {"kind": "internal_state", "target": states[0]}]}}).build()
+    r = rd.simulate(built.model, 0.05, built.sensors, initial_state=built.start, integrator=case.integrator(),
+                    output_rate=1000.0)
+    a_marker = r.dataset[f"{equipment}_cg.acc_z"].values
+    a_body = r.dataset[[k for k in r.dataset.data_vars if k.startswith(f"{equipment}.z")][0]].values
+    assert np.max(np.abs(a_marker)) > 1e-3
+    np.testing.assert_allclose(a_marker, a_body, rtol=1e-9, atol=1e-9 * np.max(np.abs(a_body)))
+    assert len(r.dataset.data_vars) == 4
+    with pytest.raises(rd.ModelError, match="a coordinate channel has no component"):
+        case.override({"outputs": {"channels": [{"kind": "coordinate", "target": "carbody.x", "component": "z"}]}}
+                      ).build()
+
+
 def test_slab_track_parameters_reach_the_model():
     """track.fastener, track.slab and track.mortar reach the slab track: at the settled start each
     fastener's force over its compression (rail node less slab seat) is the case's pad stiffness

@@ -346,6 +346,7 @@ def _add_equipment(builder: ModelBuilder, p: VehicleParameters, e, x0: float) ->
     centre = np.array([x0, 0.0, -p.carbody.cg_height]) + np.asarray(e.position)
     cg = centre + np.asarray(e.eccentricity)
     builder.add_rigid_body(e.name, mass=e.mass, inertia=e.inertia, position=tuple(cg))
+    builder.add_marker(f"{e.name}_cg", e.name)  # its centre of gravity, for sensors
     for m, mount in enumerate(e.mounts, start=1):
         marker = builder.add_marker(f"{e.name}_mount_{m}", e.name,
                                     tuple(np.asarray(mount.position) - np.asarray(e.eccentricity)))
