@@ -261,3 +261,55 @@ def test_library_files_hold_numbers_not_numeric_strings():
         for entry in root.joinpath(folder).iterdir():
             if entry.name.endswith(".yaml"):
                 walk(yaml.safe_load(entry.read_text()), entry.name)
+
+
+@pytest.mark.parametrize("height", [0.4, 1.2])
+def test_sway_modes_are_named_by_their_roll_centre(height):
+    """A carbody (y, roll) on a lateral spring `height` [m] below its centre of gravity and a roll
+    spring: its two sway modes, named by raildyn, against the roll centres of the closed-form
+    2-DOF eigenproblem (numpy on M = diag(m, I), K = [[k, -k a], [-k a, k a^2 + k_r]]): the mode
+    whose roll centre -y / roll lies below the centre of gravity is the lower sway."""
+    from raildyn.vehicle import stability
+
+    m, inertia, k, kr = 30e3, 60e3, 1e6, 2e6
+    b = rd.ModelBuilder(gravity=0.0)
+    b.add_rigid_body("carbody", mass=m, inertia=(inertia, 1e5, 1e5), dofs=["y", "roll"])
+    b.add_marker("spring_point", "carbody", (0.0, 0.0, height))  # below the centre of gravity (z down)
+    b.add_ground_marker("ground", (0.0, 0.0, height))
+    b.add_spring_damper("lateral", "ground", "spring_point", stiffness=(0.0, k, 0.0), damping=(0.0, 10.0, 0.0),
+                        rotational_stiffness=(kr, 0.0, 0.0), rotational_damping=(10.0, 0.0, 0.0))
+    model = b.finalize()
+    stiffness = np.array([[k, -k * height], [-k * height, k * height**2 + kr]])
+    values, vectors = np.linalg.eig(np.linalg.solve(np.diag([m, inertia]), stiffness))
+    expected = {}
+    for value, (y, roll) in zip(values, vectors.T):
+        expected[round(float(np.sqrt(value.real) / (2 * np.pi)), 3)] = \
+            "carbody upper sway" if -y / roll > 0 else "carbody lower sway"
+    named = stability.named_modes(model, model.state(), 0.01, 50.0)
+    assert len(named) == 2 and sorted(n for n, _ in named) == ["carbody lower sway", "carbody upper sway"]
+    for name, mode in named:
+        frequency = min(expected, key=lambda f: abs(f - mode.frequency))
+        assert mode.frequency == pytest.approx(frequency, rel=1e-3) and name == expected[frequency]
+
+
+def test_the_built_in_cars_modes_by_name(s1002_table):
+    """The CRH3-type car at 350 km/h (docs/vehicle.md, "Running stability of the built-in cars"):
+    its least-damped lateral mode is the carbody's upper sway near 0.98 Hz; the lower sway lies
+    below it; find_mode("bogie hunting") is hunting_mode's mode; an unknown name lists the names
+    present."""
+    from raildyn.vehicle import stability
+
+    setup, table = s1002_table
+    b = rd.ModelBuilder()
+    car = vehicle.add_vehicle(b, vehicle.load_vehicle("crh3_seed004"), track.rigid_rails(), setup, table,
+                              speed=350 / 3.6, two_point=False)
+    model = b.finalize()
+    state = static_equilibrium(model, car)
+    least = stability.lateral_modes(model, state)[0]
+    assert stability.mode_name(model, least) == "carbody upper sway" and 0.9 < least.damped_frequency < 1.1
+    lower = stability.find_mode(model, state, "carbody lower sway", (0.2, 2.0))
+    assert lower.damped_frequency < least.damped_frequency
+    hunting = stability.hunting_mode(model, state, 350 / 3.6)
+    assert stability.find_mode(model, state, "bogie hunting", (0.5, 15.0)).eigenvalue == hunting.mode.eigenvalue
+    with pytest.raises(rd.ModelError, match=r"no such mode between 8 and 10 Hz: expected one of \[.*\]"):
+        stability.find_mode(model, state, "carbody diamond_1", (8.0, 10.0))

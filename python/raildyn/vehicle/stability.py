@@ -74,6 +74,105 @@ def lateral_modes(model: Model, state: State, max_frequency: float = 15.0, min_f
     return sorted(out, key=lambda m: m.damping_ratio)
 
 
+RIGID = ("x", "y", "z", "roll", "pitch", "yaw")
+RUNNING_GEAR = ("wheelset", "bogie", "axle_box")
+#: the names :func:`mode_name` gives
+MODE_NAMES = ("bogie hunting", "bogie lateral", "carbody hunting", "carbody yaw", "carbody lower sway",
+              "carbody upper sway", "carbody bounce", "carbody pitch", "bogie bounce", "bogie pitch",
+              "wheelset vertical", "longitudinal", "equipment", "track")  # and "carbody <flexible mode>"
+
+
+def _group(coordinate: str) -> str:
+    """running_gear, carbody, carbody_flexible, track or equipment: whose coordinate it is."""
+    body, _, dof = coordinate.partition(".")
+    if body.startswith(RUNNING_GEAR):
+        return "running_gear"
+    if body == "carbody":
+        return "carbody" if dof in RIGID else "carbody_flexible"
+    if "[" in dof or body.startswith("track") or body.endswith("_rail"):
+        return "track"
+    return "equipment"
+
+
+def mode_name(model: Model, mode: Mode) -> str:
+    """What moves in `mode`, by the kinetic energy (mass-weighted shape) of the car's bodies and
+    directions (docs/vehicle.md, "Modes by name"): ``bogie hunting`` (lateral, the frames and
+    wheelsets carry most, the wheelsets' lateral and yaw at least a fifth), ``bogie lateral``,
+    ``carbody hunting`` (lateral, mostly the carbody, with the running gear's share at least a
+    fifth), ``carbody yaw``, ``carbody lower sway`` / ``carbody upper sway`` (its roll centre
+    below / above the centre of gravity), ``carbody bounce`` / ``pitch``, ``bogie bounce`` /
+    ``pitch``, ``wheelset vertical``, ``longitudinal``, ``equipment``, ``track``, or
+    ``carbody <mode>`` for a flexible carbody mode (``carbody diamond_1``)."""
+    names = model.coordinate_names
+    energy = np.abs(mode.shape) ** 2 * np.diag(model.mass_matrix())
+    total = float(energy.sum())
+    if not total > 0:
+        return "track"
+    group = np.array([_group(n) for n in names])
+    share = {g: float(energy[group == g].sum()) / total for g in ("running_gear", "carbody", "carbody_flexible",
+                                                                  "track", "equipment")}
+    largest = max(share, key=share.get)
+    if largest == "track":
+        return "track"
+    if largest == "carbody_flexible":
+        flexible = np.flatnonzero(group == "carbody_flexible")
+        return "carbody " + names[int(flexible[np.argmax(energy[flexible])])].partition(".")[2]
+    if largest == "equipment":
+        return "equipment"
+    dof = np.array([n.partition(".")[2] for n in names])
+    rigid = np.isin(group, ("running_gear", "carbody"))
+    lateral = float(energy[rigid & np.isin(dof, ("y", "roll", "yaw"))].sum())
+    vertical = float(energy[rigid & np.isin(dof, ("z", "pitch"))].sum())
+    longitudinal = float(energy[rigid & (dof == "x")].sum())
+    if longitudinal > max(lateral, vertical):
+        return "longitudinal"
+    if lateral >= vertical:
+        wheelsets = np.array([n.startswith("wheelset") and n.endswith((".y", ".yaw")) for n in names])
+        if largest == "running_gear":
+            return "bogie hunting" if energy[wheelsets].sum() >= 0.2 * total else "bogie lateral"
+        if share["running_gear"] >= 0.2:
+            return "carbody hunting"
+        amplitude = {d: (mode.shape[names.index(f"carbody.{d}")], float(energy[names.index(f"carbody.{d}")]))
+                     if f"carbody.{d}" in names else (0.0, 0.0) for d in ("y", "roll", "yaw")}
+        if amplitude["yaw"][1] >= amplitude["y"][1] + amplitude["roll"][1]:
+            return "carbody yaw"
+        # the lateral displacement at a height h above the centre of gravity is y + roll h (z
+        # down, roll positive right side down): zero at the roll centre h = -y / roll; below the
+        # centre of gravity: the lower sway ("lower-centre roll", the lower frequency)
+        y, roll = amplitude["y"][0], amplitude["roll"][0]
+        above = abs(roll) > 0.0 and float(np.real(-y / roll)) > 0.0
+        return "carbody upper sway" if above else "carbody lower sway"
+    if largest == "carbody":
+        z, pitch = (float(energy[names.index(f"carbody.{d}")]) if f"carbody.{d}" in names else 0.0
+                    for d in ("z", "pitch"))
+        return "carbody bounce" if z >= pitch else "carbody pitch"
+    frames = np.array([n.startswith("bogie") for n in names])
+    if energy[frames].sum() < 0.5 * share["running_gear"] * total:
+        return "wheelset vertical"
+    z = float(energy[frames & (dof == "z")].sum())
+    return "bogie bounce" if z >= float(energy[frames & (dof == "pitch")].sum()) else "bogie pitch"
+
+
+def named_modes(model: Model, state: State, min_frequency: float = 0.2, max_frequency: float = 30.0
+                ) -> list[tuple[str, Mode]]:
+    """The oscillatory modes between `min_frequency` and `max_frequency` [Hz], each with its
+    :func:`mode_name`, by frequency."""
+    return [(mode_name(model, m), m) for m in modes(model, state)
+            if m.kind == "oscillatory" and min_frequency <= m.damped_frequency <= max_frequency]
+
+
+def find_mode(model: Model, state: State, name: str, band: tuple[float, float] = (0.2, 30.0)) -> Mode:
+    """The least-damped mode named `name` (:func:`mode_name`) with its damped frequency in `band`
+    [Hz], e.g. ``find_mode(model, state, "bogie hunting", (8.0, 10.0))``."""
+    found = named_modes(model, state, *band)
+    matches = [m for n, m in found if n == name]
+    if not matches:
+        present = sorted({n for n, _ in found})
+        raise ModelError(f"find_mode: field 'name' = {name!r}: no such mode between {band[0]:g} and {band[1]:g} Hz: "
+                         f"expected one of {present}")
+    return min(matches, key=lambda m: m.damping_ratio)
+
+
 def hunting_damping(build: Build, speeds: Sequence[float], **options) -> list[HuntingMode]:
     """The hunting mode at each speed (root locus against speed)."""
     out = []
