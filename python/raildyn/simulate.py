@@ -73,6 +73,38 @@ class IntegratorSettings(BaseModel):
         return options
 
 
+class _InterruptFlag:
+    """Ctrl-C (SIGINT) during a run, as a flag: while the run is in the C++ loop, Python's own
+    handler would raise KeyboardInterrupt inside whatever Python code runs next, a chunk
+    callback or a library's (netCDF, HDF5), where it can be lost; this handler only records
+    it, the loop stops at its next progress check (every `progress_interval` wall seconds) and
+    :func:`simulate` raises KeyboardInterrupt after closing the file. Installed only in the main
+    thread and only over Python's default handler (a sweep's workers ignore SIGINT and keep
+    doing so)."""
+
+    def __init__(self):
+        self.raised = False
+        self._previous = None
+
+    def _handler(self, signum, frame) -> None:
+        self.raised = True
+
+    def __enter__(self) -> _InterruptFlag:
+        import signal
+        import threading
+
+        if threading.current_thread() is threading.main_thread() and \
+                signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            self._previous = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        import signal
+
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+
+
 @dataclass
 class Result:
     """A finished run: the dataset (lazy from the file when one was written), the run status,
@@ -168,7 +200,16 @@ def simulate(
         return {"samples": sink.samples, "t_reached": sink.last_time if sink.last_time is not None else float("nan")}
 
     try:
-        summary = sim.run(core_state, on_chunk, progress)
+        with _InterruptFlag() as interrupt:
+            def on_progress(t_sim: float, t_end_: float, wall: float) -> bool:
+                if interrupt.raised:
+                    return False  # the loop stops here; KeyboardInterrupt is raised below
+                answer = progress(t_sim, t_end_, wall) if progress is not None else None
+                return answer is None or bool(answer)
+
+            summary = sim.run(core_state, on_chunk, on_progress)
+        if interrupt.raised and summary.status != "completed":
+            raise KeyboardInterrupt
     except DivergenceError as err:
         sink.close({"status": "diverged", "message": str(err), "failure_time": err.time,
                     "failure_component": err.component or "", "failure_hint": getattr(err, "hint", ""),

@@ -276,7 +276,12 @@ def test_ctrl_c_stops_cleanly_and_keeps_the_file(tmp_path):
         time.sleep(0.2)
     time.sleep(3.0)  # a few seconds into a run of about a minute
     proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=60)
+    try:
+        out, err = proc.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate()
+        pytest.fail("raildyn run did not stop within 60 s of SIGINT")
     assert proc.returncode == 130, out + err
     with rd.open_results(nc) as ds:
         assert ds.attrs["status"] == "interrupted" and ds.sizes["time"] > 100

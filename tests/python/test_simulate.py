@@ -171,7 +171,12 @@ rd.simulate(m, 1e6, [sensors.coordinate("m0.z")], integrator={{"method": "zhai",
             break
     time.sleep(1.5)
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
+    try:
+        _, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate()
+        pytest.fail("the run did not stop within 30 s of SIGINT")
     assert proc.returncode != 0 and "KeyboardInterrupt" in err
     ds = rd.open_results(path)
     assert ds.attrs["status"] == "interrupted"

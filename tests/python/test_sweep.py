@@ -121,9 +121,9 @@ def test_zip_and_latin_hypercube_designs():
     assert [p.case.run.speed for p in other] != list(speeds)
 
 
-def test_per_point_seeds_reproduce_each_point_alone():
+def test_seeds_per_point_per_realisation_and_base():
     rough = _tiny(irregularity={"spectrum": "tbt3352", "seed": 1})
-    sweep = Sweep.grid(rough, {"run.speed": [60.0, 80.0]}, realisations=3, seed=42)
+    sweep = Sweep.grid(rough, {"run.speed": [60.0, 80.0]}, realisations=3, seed=42, seeds="per_point")
     points = sweep.points()
     assert [d.name for d in sweep.dimensions()] == ["run.speed", "realisation"]
     children = np.random.SeedSequence(42).spawn(6)
@@ -134,6 +134,11 @@ def test_per_point_seeds_reproduce_each_point_alone():
     assert Case.from_dict(yaml.safe_load(points[4].text)).irregularity.seed == point_seed(42, 4)
     same_track = Sweep.grid(rough, {"run.speed": [60.0, 80.0]}, seeds="base").points()
     assert {p.case.irregularity.seed for p in same_track} == {1}
+    # the default: every speed of realisation r on the same track, seed 1 + r
+    shared = Sweep.grid(rough, {"run.speed": [60.0, 80.0]}, realisations=3).points()
+    assert [(p.case.run.speed, p.case.irregularity.seed) for p in shared] == [
+        (60.0, 1), (60.0, 2), (60.0, 3), (80.0, 1), (80.0, 2), (80.0, 3)]
+    assert {p.case.irregularity.seed for p in Sweep.grid(rough, {"run.speed": [60.0, 80.0]}).points()} == {1}
     explicit = Sweep.zip(rough, {"irregularity.seed": [5, 6]}).points()
     assert [p.seed for p in explicit] == [5, 6]
     assert all(p.seed is None for p in Sweep.grid(_tiny(), {"run.speed": [60.0]}).points())  # no irregularity

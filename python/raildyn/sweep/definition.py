@@ -88,7 +88,7 @@ class SweepSpec(_Strict):
     parameters: tuple[Parameter, ...] = Field(min_length=1, max_length=MAX_PARAMETERS)
     samples: int | None = Field(None, ge=1, le=MAX_POINTS)
     seed: int = Field(0, ge=0)
-    seeds: Literal["per_point", "base"] = "per_point"
+    seeds: Literal["per_realisation", "per_point", "base"] = "per_realisation"
     realisations: int = Field(1, ge=1, le=MAX_POINTS)
     summary: SummarySpec = SummarySpec()
 
@@ -236,7 +236,7 @@ class Sweep:
         _, pts = self._design()
         base = self.base.model_dump(mode="json")
         paths = [p.path for p in s.parameters]
-        seeded = s.seeds == "per_point" and SEED_FIELD not in paths
+        seeded = s.seeds != "base" and SEED_FIELD not in paths
         vehicles_checked: set[str] = set()
         out = []
         for index, dp in enumerate(pts):
@@ -246,7 +246,12 @@ class Sweep:
                 data = set_field(data, p.path, dp.values[p.label], where)
             touched = list(paths)
             if seeded and data.get("irregularity") is not None and data["irregularity"].get("spectrum"):
-                data = set_field(data, SEED_FIELD, design.point_seed(s.seed, index), where)
+                # per_realisation: every combination of realisation r runs on the same track, the
+                # base case's seed + r (a before/after comparison keeps its realisation)
+                realisation = dp.position[-1] if s.realisations > 1 else 0
+                seed = design.point_seed(s.seed, index) if s.seeds == "per_point" else \
+                    int(base["irregularity"]["seed"]) + realisation
+                data = set_field(data, SEED_FIELD, seed, where)
                 touched.append(SEED_FIELD)
             try:
                 case = self.base.override(changes_for(data, touched))
