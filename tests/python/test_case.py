@@ -9,6 +9,8 @@ import yaml
 import raildyn as rd
 from raildyn.case import Case, flagship_case, run_case
 
+from conftest import communicate_or_kill
+
 
 def _flagship() -> Case:
     return flagship_case()
@@ -276,12 +278,7 @@ def test_ctrl_c_stops_cleanly_and_keeps_the_file(tmp_path):
         time.sleep(0.2)
     time.sleep(3.0)  # a few seconds into a run of about a minute
     proc.send_signal(signal.SIGINT)
-    try:
-        out, err = proc.communicate(timeout=60)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.communicate()
-        pytest.fail("raildyn run did not stop within 60 s of SIGINT")
+    out, err = communicate_or_kill(proc, 60.0, "raildyn run after SIGINT")
     assert proc.returncode == 130, out + err
     with rd.open_results(nc) as ds:
         assert ds.attrs["status"] == "interrupted" and ds.sizes["time"] > 100

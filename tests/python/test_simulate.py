@@ -6,6 +6,8 @@ import pytest
 import raildyn as rd
 from raildyn import samples, sensors
 
+from conftest import communicate_or_kill
+
 
 def _channels():
     return [sensors.displacement("mass_cg", "z"), sensors.acceleration("mass_cg", "z"), sensors.force("spring", "fz")]
@@ -171,12 +173,7 @@ rd.simulate(m, 1e6, [sensors.coordinate("m0.z")], integrator={{"method": "zhai",
             break
     time.sleep(1.5)
     proc.send_signal(signal.SIGINT)
-    try:
-        _, err = proc.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.communicate()
-        pytest.fail("the run did not stop within 30 s of SIGINT")
+    _, err = communicate_or_kill(proc, 30.0, "the run after SIGINT")
     assert proc.returncode != 0 and "KeyboardInterrupt" in err
     ds = rd.open_results(path)
     assert ds.attrs["status"] == "interrupted"
