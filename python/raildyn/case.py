@@ -195,8 +195,11 @@ class IrregularitySpec(_Strict):
     """Track irregularity (docs/irregularity.md): a realisation of a spectrum (``tbt3352``: the
     Chinese ballastless high-speed spectrum; ``german_low`` / ``german_high``) with a `seed`, a
     wavelength `band` [m] and a sampling `step` [m], or a measured file (`file`, CSV; `unit`
-    when its columns carry none). `lead_in` and `lead_out` [m]: irregularity-free lengths at the
-    start and the end of the leading wheel's run, each faded over `taper` [m] (a raised cosine)."""
+    when its columns carry none). A synthesised realisation covers the track from
+    REALISATION_ORIGIN over `length` [m] whatever the run, so every run of a comparison (any
+    speed, run length or track kind) meets the same rails at the same place. `lead_in` and
+    `lead_out` [m]: irregularity-free lengths at the start and the end of the leading wheel's
+    run, each faded over `taper` [m] (a raised cosine)."""
 
     spectrum: Literal["tbt3352", "german_low", "german_high"] | None = "tbt3352"
     file: str | None = None
@@ -204,6 +207,7 @@ class IrregularitySpec(_Strict):
     seed: int = Field(1, ge=0)
     band: tuple[Positive, Positive] = (1.0, 120.0)
     step: float = Field(0.1, gt=0.0, le=1.0)
+    length: float = Field(10_000.0, ge=500.0, le=400_000.0)
     lead_in: float = Field(0.0, ge=0.0, le=MAX_RUN_DISTANCE)
     lead_out: float = Field(0.0, ge=0.0, le=MAX_RUN_DISTANCE)
     taper: float = Field(10.0, ge=0.0, le=1000.0)
@@ -501,10 +505,14 @@ def _build(case: Case) -> BuiltCase:
     return BuiltCase(model, window, sensors, settled.state, car, built_track, settled.statistics)
 
 
+REALISATION_ORIGIN = -200.0  #: [m] where every synthesised realisation of a case starts along the track
+
+
 def _irregularity(case: Case, p, start_x: float):
-    """The case's irregularity covering the whole run: from 5 m behind the trailing wheel's start
-    to 5 m ahead of where the leading wheel ends (and at least two of the band's longest
-    wavelengths, which the synthesis needs)."""
+    """The case's irregularity: a measured file, or the realisation of its spectrum over the
+    track from REALISATION_ORIGIN over `irregularity.length` (the same whatever the run), which
+    must cover 5 m behind the trailing wheel's start to 5 m past the leading wheel's end; faded
+    in and out where the case asks."""
     spec = case.irregularity
     if spec is None:
         return None
@@ -514,11 +522,18 @@ def _irregularity(case: Case, p, start_x: float):
     if spec.file is not None:
         rough = irregularity.read_irregularity(spec.file, unit=spec.unit, step=spec.step)
     else:
+        # one realisation over track distance, the same for every run of the case's track: from
+        # REALISATION_ORIGIN over `length`, which must hold the run (the trailing wheel's start
+        # to 5 m past the leading wheel's end)
         xs = wheelset_positions(p)
-        first = start_x - (xs[0] - xs[-1]) - 5.0
-        length = max(case.run.distance + (xs[0] - xs[-1]) + 10.0, 2.0 * spec.band[1])
-        rough = irregularity.synthesize(spec.spectrum, length, step=spec.step, band=tuple(spec.band), seed=spec.seed,
-                                        start=first)
+        first, last = start_x - (xs[0] - xs[-1]) - 5.0, start_x + case.run.distance + 5.0
+        if first < REALISATION_ORIGIN or last > REALISATION_ORIGIN + spec.length:
+            raise ModelError(f"case: field 'irregularity.length' = {spec.length:g} m is too short: the run needs the "
+                             f"track from {first:g} to {last:g} m and the realisation covers {REALISATION_ORIGIN:g} to "
+                             f"{REALISATION_ORIGIN + spec.length:g} m: expected a length of at least "
+                             f"{last - REALISATION_ORIGIN:.0f} m")
+        rough = irregularity.synthesize(spec.spectrum, spec.length, step=spec.step, band=tuple(spec.band),
+                                        seed=spec.seed, start=REALISATION_ORIGIN)
     if spec.lead_in == 0.0 and spec.lead_out == 0.0:
         return rough
     end = start_x + case.run.distance  # where the leading wheel ends

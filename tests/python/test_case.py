@@ -68,6 +68,27 @@ def test_case_errors_name_the_field_path(tmp_path, text, message):
         Case.from_file(path)
 
 
+def test_one_realisation_for_every_run_of_a_comparison():
+    """A case's synthesised irregularity is one realisation over track distance: runs of 100 m
+    and 3 km, at 200 and 350 km/h, on rigid and on slab track see the same rails at the same
+    place (identical samples); a run beyond the realisation's length is refused with the length
+    it needs."""
+    from raildyn.case import _irregularity
+
+    base = _short(_flagship(), distance=100.0, rough=True)
+    p = base.vehicle_parameters()
+    x = np.linspace(-20.0, 95.0, 2000)
+    reference = np.asarray(_irregularity(base, p, 0.0).at(x, "right"))
+    for change in ({"run": {"distance": 3000.0}}, {"run": {"speed": 55.5556}}):
+        other = _irregularity(base.override(change), p, 0.0)
+        assert np.array_equal(np.asarray(other.at(x, "right")), reference)
+    slab = _irregularity(base.override({"track": {"kind": "slab"}}), p, 3.25)  # another start, the same track
+    assert np.array_equal(np.asarray(slab.at(x, "right")), reference)
+    with pytest.raises(rd.ModelError, match=r"field 'irregularity.length' = 10000 m is too short: .* expected a "
+                                            r"length of at least 20205 m"):
+        _irregularity(base.override({"run": {"distance": 20000.0}}), p, 0.0)
+
+
 def test_irregularity_lead_in_and_lead_out_are_smooth():
     """irregularity.lead_in / lead_out / taper (seed 004's irregularity-free ends): over a 100 m
     run the rails are smooth from behind the trailing wheel to 20 m past the leading wheel's start
