@@ -103,12 +103,37 @@ def mode_name(model: Model, mode: Mode) -> str:
     below / above the centre of gravity), ``carbody bounce`` / ``pitch``, ``bogie bounce`` /
     ``pitch``, ``wheelset vertical``, ``longitudinal``, ``equipment``, ``track``, or
     ``carbody <mode>`` for a flexible carbody mode (``carbody diamond_1``)."""
-    names = model.coordinate_names
-    energy = np.abs(mode.shape) ** 2 * np.diag(model.mass_matrix())
+    return _name(_Coordinates.of(model), mode)
+
+
+@dataclass(frozen=True)
+class _Coordinates:
+    """What :func:`mode_name` reads of a model, computed once for all its modes: the coordinate
+    names, the mass matrix's diagonal, each coordinate's group and dof, and which are the
+    wheelsets' lateral and yaw and the bogie frames' coordinates."""
+
+    names: list[str]
+    mass: np.ndarray
+    group: np.ndarray
+    dof: np.ndarray
+    wheelset_lateral: np.ndarray
+    frames: np.ndarray
+
+    @classmethod
+    def of(cls, model: Model) -> _Coordinates:
+        names = model.coordinate_names
+        return cls(names, np.diag(model.mass_matrix()), np.array([_group(n) for n in names]),
+                   np.array([n.partition(".")[2] for n in names]),
+                   np.array([n.startswith("wheelset") and n.endswith((".y", ".yaw")) for n in names]),
+                   np.array([n.startswith("bogie") for n in names]))
+
+
+def _name(c: _Coordinates, mode: Mode) -> str:
+    names, group, dof = c.names, c.group, c.dof
+    energy = np.abs(mode.shape) ** 2 * c.mass
     total = float(energy.sum())
     if not total > 0:
         return "track"
-    group = np.array([_group(n) for n in names])
     share = {g: float(energy[group == g].sum()) / total for g in ("running_gear", "carbody", "carbody_flexible",
                                                                   "track", "equipment")}
     largest = max(share, key=share.get)
@@ -119,7 +144,6 @@ def mode_name(model: Model, mode: Mode) -> str:
         return "carbody " + names[int(flexible[np.argmax(energy[flexible])])].partition(".")[2]
     if largest == "equipment":
         return "equipment"
-    dof = np.array([n.partition(".")[2] for n in names])
     rigid = np.isin(group, ("running_gear", "carbody"))
     lateral = float(energy[rigid & np.isin(dof, ("y", "roll", "yaw"))].sum())
     vertical = float(energy[rigid & np.isin(dof, ("z", "pitch"))].sum())
@@ -127,9 +151,8 @@ def mode_name(model: Model, mode: Mode) -> str:
     if longitudinal > max(lateral, vertical):
         return "longitudinal"
     if lateral >= vertical:
-        wheelsets = np.array([n.startswith("wheelset") and n.endswith((".y", ".yaw")) for n in names])
         if largest == "running_gear":
-            return "bogie hunting" if energy[wheelsets].sum() >= 0.2 * total else "bogie lateral"
+            return "bogie hunting" if energy[c.wheelset_lateral].sum() >= 0.2 * total else "bogie lateral"
         if share["running_gear"] >= 0.2:
             return "carbody hunting"
         amplitude = {d: (mode.shape[names.index(f"carbody.{d}")], float(energy[names.index(f"carbody.{d}")]))
@@ -146,7 +169,7 @@ def mode_name(model: Model, mode: Mode) -> str:
         z, pitch = (float(energy[names.index(f"carbody.{d}")]) if f"carbody.{d}" in names else 0.0
                     for d in ("z", "pitch"))
         return "carbody bounce" if z >= pitch else "carbody pitch"
-    frames = np.array([n.startswith("bogie") for n in names])
+    frames = c.frames
     if energy[frames].sum() < 0.5 * share["running_gear"] * total:
         return "wheelset vertical"
     z = float(energy[frames & (dof == "z")].sum())
@@ -157,7 +180,8 @@ def named_modes(model: Model, state: State, min_frequency: float = 0.2, max_freq
                 ) -> list[tuple[str, Mode]]:
     """The oscillatory modes between `min_frequency` and `max_frequency` [Hz], each with its
     :func:`mode_name`, by frequency."""
-    return [(mode_name(model, m), m) for m in modes(model, state)
+    coordinates = _Coordinates.of(model)
+    return [(_name(coordinates, m), m) for m in modes(model, state)
             if m.kind == "oscillatory" and min_frequency <= m.damped_frequency <= max_frequency]
 
 
