@@ -43,6 +43,10 @@ class IntegratorSettings(BaseModel):
     implicit_contacts: bool = Field(True, description="imex_newmark: a contact on a flexible rail implicit on both "
                                     "sides (the wheelset or wheel solved with the rails through the contact's "
                                     "tangent); false: the rail's side only")
+    step_accelerations: bool = Field(True, description="imex_newmark: the acceleration channels read the step's own "
+                                     "accelerations a_{n+1} (the implicit blocks' from their solve, the explicit "
+                                     "coordinates' M^-1 f at the predictor; no evaluation per sample); false: a whole "
+                                     "evaluation of the model at each sampled state")
     rho_infinity: float = Field(0.8, ge=0.0, le=1.0, description="generalised-alpha spectral radius")
     max_newton_iterations: int = Field(8, ge=1)
     newton_rtol: float = Field(1e-8, gt=0.0)

@@ -9,6 +9,7 @@
 #include "raildyn/force/series_spring_damper.hpp"
 #include "raildyn/force/tied_point_contact.hpp"
 #include "raildyn/integrate/integrator.hpp"
+#include "raildyn/io/simulation.hpp"
 #include "raildyn/model/banded.hpp"
 #include "raildyn/model/errors.hpp"
 #include "raildyn/model/evaluate.hpp"
@@ -174,8 +175,9 @@ TEST(AssembledLinearForces, EqualTheElementByElementForces) {
 }
 
 // Fixed-free chain of n lumped masses as one structure (implicit in imex_newmark) carrying a body
-// on a spring (explicit) at its free end.
-std::shared_ptr<const Model> StructureWithBody(int n, double k_chain, double k_body) {
+// on a spring at its free end (a linear spring: the body joins the implicit partition; `series`:
+// the spring in series with a damper of 1e5 N s/m, not a linear element: the body is explicit).
+std::shared_ptr<const Model> StructureWithBody(int n, double k_chain, double k_body, bool series = false) {
   ModelBuilder b(0.0);
   std::vector<StructureNode> nodes;
   std::vector<std::string> names;
@@ -198,7 +200,10 @@ std::shared_ptr<const Model> StructureWithBody(int n, double k_chain, double k_b
   const MarkerIndex end = b.AddStructureNodeMarker("end", s, "n" + std::to_string(n - 1));
   const BodyIndex body = b.AddBody(samples::VerticalMass("mass", 5.0));
   const MarkerIndex cg = b.AddMarker("mass_cg", body, Vector3::Zero());
-  b.AddForceElement(std::make_shared<SpringDamper>("spring", end, cg, samples::VerticalSpringDamper(k_body, 0.0)));
+  if (series)
+    b.AddForceElement(std::make_shared<SeriesSpringDamper>("spring", end, cg, 2, k_body, 1e5));
+  else
+    b.AddForceElement(std::make_shared<SpringDamper>("spring", end, cg, samples::VerticalSpringDamper(k_body, 0.0)));
   return b.Finalize();
 }
 
@@ -388,6 +393,65 @@ TEST(ImexNewmark, ContactsImplicitOnBothSidesKeepSecondOrder) {
   const double e2 = (RunWheel(model, 5e-5, true).q - reference.q).norm();
   EXPECT_LT(e2, 1e-2 * reference.q.norm());
   EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.3);
+}
+
+// Every sample of a run of `method` over `steps` steps of h (one sample per step) of the
+// channels: the body's velocity and acceleration, the chain node's acceleration.
+std::vector<std::vector<double>> SampledRun(const std::shared_ptr<const Model>& model, const std::string& method,
+                                            double h, int steps, bool step_accelerations) {
+  IntegratorOptions o;
+  o.method = method;
+  o.step = h;
+  o.step_accelerations = step_accelerations;
+  RunOptions run;
+  run.t_end = h * steps;
+  run.output_interval = h;
+  Simulation sim(model, MakeIntegrator(model, o),
+                 ResolveSensors(*model, {{"v", "coordinate_rate", "mass.z", ""},
+                                         {"a", "coordinate_acceleration", "mass.z", ""},
+                                         {"node", "coordinate_acceleration", "chain.z[3]", ""}}),
+                 run);
+  State s = model->MakeState();
+  s.v[model->FindCoordinate("mass.z")] = 0.1;
+  s.q[model->FindCoordinate("chain.z[3]")] = 1e-3;
+  std::vector<std::vector<double>> rows;
+  sim.Run(s, [&](const double*, const double* values, int n, int nc) {
+    for (int i = 0; i < n; ++i) rows.emplace_back(values + static_cast<size_t>(i) * nc, values + static_cast<size_t>(i + 1) * nc);
+  }, nullptr);
+  return rows;
+}
+
+TEST(ImexNewmark, SampledAccelerationsAreTheSteps) {
+  // The acceleration channels read the step's own a_{n+1} (no evaluation per sample), the value
+  // the update v_{n+1} = v_n + h ((1 - gamma) a_n + gamma a_{n+1}) used: the sampled velocity and
+  // acceleration satisfy it to rounding. The evaluation at the state (step_accelerations off)
+  // gives the explicit body (on a stiff series spring-damper, 632 rad/s) M^-1 f at
+  // (q_{n+1}, v_{n+1}) instead, about k beta h^2 (a_body - a_end) / m away (a relative 1e-3
+  // here). Against Newmark's implicit method at 1e-7 s both readings of both channels fall as h^2
+  // (0.02 s: the chain's fastest mode, 2000 rad/s, keeps its phase error small).
+  const auto model = StructureWithBody(8, 1e6, 2e6, true);
+  const double h = 1e-4, gamma = 0.5;
+  for (bool step : {true, false}) {
+    const auto rows = SampledRun(model, "imex_newmark", h, 200, step);
+    double residual = 0.0, largest = 0.0;
+    for (size_t n = 0; n + 1 < rows.size(); ++n) {
+      const double a = (rows[n + 1][0] - rows[n][0] - h * (1.0 - gamma) * rows[n][1]) / (gamma * h);
+      residual = std::max(residual, std::abs(a - rows[n + 1][1]));
+      largest = std::max(largest, std::abs(rows[n + 1][1]));
+    }
+    if (step) EXPECT_LT(residual, 1e-9 * largest);
+    else EXPECT_GT(residual, 1e-4 * largest);
+  }
+  const std::vector<double> reference = SampledRun(model, "newmark", 1e-7, 200000, true).back();
+  for (bool step : {true, false}) {
+    for (int channel : {1, 2}) {
+      const double ref = reference[static_cast<size_t>(channel)];
+      const double e1 = std::abs(SampledRun(model, "imex_newmark", 2e-5, 1000, step).back()[channel] - ref);
+      const double e2 = std::abs(SampledRun(model, "imex_newmark", 1e-5, 2000, step).back()[channel] - ref);
+      EXPECT_LT(e2, 1e-2 * std::abs(ref)) << channel;
+      EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.3) << channel;
+    }
+  }
 }
 
 TEST(ImexNewmark, RejectsParametersOutsideUnconditionalStability) {

@@ -139,25 +139,29 @@ std::vector<Sensor> ResolveSensors(const Model& model, const std::vector<SensorS
 }
 
 void SampleSensors(const Model& model, const std::vector<Sensor>& sensors, const State& state,
-                   Workspace& ws, double* row) {
-  // the accelerations (the whole evaluation) only when a sensor reads them; otherwise the
+                   Workspace& ws, double* row, const VectorX* given) {
+  // the whole evaluation only when a sensor reads accelerations that are not given; otherwise the
   // kinematics and the elements evaluated one by one (the assembled ones below), not the
   // generalised forces and the mass solves
   bool accelerations = false;
   for (const Sensor& s : sensors)
     accelerations = accelerations || s.kind == SensorKind::kMarkerAcceleration ||
                     s.kind == SensorKind::kCoordinateAcceleration;
+  if (given && given->size() != model.num_coordinates()) given = nullptr;
   const AssembledLinearForces& lf = model.linear_forces();
-  if (accelerations) {
+  if (accelerations && !given) {
     Evaluate(model, state, ws, EvaluationScope::kDynamics);
     CheckFiniteEvaluation(model, state, ws);
   } else {
     model.CheckFinite(state);  // a non-finite state is named by its component, not by a sensor
     for (int i : lf.dynamic_markers) CalcMarkerKinematics(model, MarkerIndex(i), state, ws);
     CalcForceElements(model, state, ws, EvaluationScope::kDynamics);
+    if (accelerations) ws.accelerations = *given;  // same size: no allocation
   }
   for (const Sensor& s : sensors) {
-    if (s.kind == SensorKind::kMarkerDisplacement || s.kind == SensorKind::kMarkerVelocity) {
+    if (s.kind == SensorKind::kMarkerAcceleration && given) {
+      CalcMarkerKinematics(model, MarkerIndex(s.index), state, ws);  // its Jacobian now
+    } else if (s.kind == SensorKind::kMarkerDisplacement || s.kind == SensorKind::kMarkerVelocity) {
       CalcMarkerKinematics(model, MarkerIndex(s.index), state, ws);
     } else if (s.kind == SensorKind::kElementOutput && lf.assembled[static_cast<size_t>(s.element)]) {
       const ForceElementIndex e(s.element);
@@ -203,7 +207,7 @@ void SampleSensors(const Model& model, const std::vector<Sensor>& sensors, const
   if (energy) SampleEnergies(model, sensors, state, ws, row);
   for (size_t i = 0; i < sensors.size(); ++i)
     if (!std::isfinite(row[i])) {
-      if (!accelerations) {  // name the component whose acceleration overflowed, if one did
+      if (!accelerations || given) {  // name the component whose acceleration overflowed, if one did
         Evaluate(model, state, ws, EvaluationScope::kDynamics);
         CheckFiniteEvaluation(model, state, ws);
       }

@@ -99,7 +99,8 @@ RunSummary Simulation::Run(State& state, const ChunkCallback& on_chunk, const Pr
       if (k > 0) integrator_->AdvanceTo(t, state);
       state.time = t;
       const double t_sample = clock();
-      SampleSensors(*model_, sensors_, state, ws, values.data() + static_cast<size_t>(filled) * nc);
+      SampleSensors(*model_, sensors_, state, ws, values.data() + static_cast<size_t>(filled) * nc,
+                    integrator_->accelerations());
       sampling_s += clock() - t_sample;
       integration_s += t_sample - t_step;
       times[static_cast<size_t>(filled)] = t;

@@ -61,6 +61,10 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
   std::string name() const override { return "imex_newmark"; }
   void Initialize(const State& initial) override;
   IntegratorStatistics Statistics() const override;
+  /// a_{n+1}: the blocks' from their implicit solve, the explicit coordinates' M^-1 f~ (the
+  /// accelerations the step advanced with; at the start M^-1 f of the initial state), unless
+  /// IntegratorOptions::step_accelerations is off.
+  const VectorX* accelerations() const override { return options_.step_accelerations ? &a_ : nullptr; }
   /// The explicit part's limits; they apply to every coordinate outside the implicit blocks.
   StabilityLimits stability_limits() const override;
   std::vector<char> explicit_coordinates() const override;

@@ -32,6 +32,9 @@ struct IntegratorOptions {
   /// imex_newmark: a contact on a flexible rail implicit on both sides (the body on its far side,
   /// a wheelset or a wheel, solved with the rails' blocks), else on the rail's side only
   bool implicit_contacts = true;
+  /// imex_newmark: the acceleration channels read the step's own a_{n+1} (the blocks' from their
+  /// implicit solve, the explicit coordinates' M^-1 f~), else a whole evaluation at each sample
+  bool step_accelerations = true;
   // generalised-alpha: spectral radius at infinite frequency, 0..1
   double rho_infinity = 0.8;
   // Newton (implicit fixed-step methods)
@@ -76,6 +79,10 @@ class Integrator {
   /// the state becomes non-finite, SolverError when the solver fails.
   virtual void AdvanceTo(double t_out, State& state) = 0;
   virtual IntegratorStatistics Statistics() const = 0;
+  /// The method's own accelerations of every coordinate at the state last written by AdvanceTo
+  /// (or Initialize), where it has them as part of its solution (imex_newmark's a_{n+1}); the
+  /// sensors read them instead of evaluating the model again. nullptr: the method has none.
+  virtual const VectorX* accelerations() const { return nullptr; }
   /// The method's stability on the test equations (stability.hpp): unlimited (infinity) for an
   /// implicit or error-controlled method. For the hint of a DivergenceError, not per step.
   virtual StabilityLimits stability_limits() const { return {}; }

@@ -54,10 +54,12 @@ struct Sensor {
 Sensor ResolveSensor(const Model& model, const SensorSpec& spec);
 std::vector<Sensor> ResolveSensors(const Model& model, const std::vector<SensorSpec>& specs);
 
-/// Samples every sensor at `state` into row[0 .. sensors.size()). Runs the evaluation itself
-/// (EvaluationScope::kDynamics, then the kinematics of the markers and the outputs of the
-/// assembled linear elements that the sensors read, so the cost follows the channels).
+/// Samples every sensor at `state` into row[0 .. sensors.size()). Evaluates what the sensors
+/// read: the kinematics of the markers, the force elements, and for acceleration channels the
+/// whole evaluation (EvaluationScope::kDynamics) unless `accelerations` gives the coordinates'
+/// accelerations at `state` (an integrator's own, Integrator::accelerations()); so the cost
+/// follows the channels.
 void SampleSensors(const Model& model, const std::vector<Sensor>& sensors, const State& state,
-                   Workspace& ws, double* row);
+                   Workspace& ws, double* row, const VectorX* accelerations = nullptr);
 
 }  // namespace raildyn
