@@ -39,16 +39,29 @@ Sparse RandomBand(int n, int b, unsigned seed) {
 }
 
 TEST(SymmetricBand, ProductAndSolveMatchDenseAlgebra) {
-  for (int b : {1, 3, 9}) {
+  // the unrolled interior rows (half bandwidths 1-8), the generic path (9), a band wider than
+  // half the matrix (25: edge rows only)
+  for (int b : {1, 3, 8, 9, 25}) {
     const Sparse a = RandomBand(40, b, 7u + static_cast<unsigned>(b));
     const MatrixX dense(a);
     SymmetricBand band;
-    ASSERT_TRUE(SymmetricBand::FromSparse(a, 16, band));
+    ASSERT_TRUE(SymmetricBand::FromSparse(a, 32, band));
     EXPECT_EQ(band.bandwidth(), b);
     const VectorX x = VectorX::LinSpaced(40, -1.0, 2.0);
     VectorX y = VectorX::Ones(40);
     band.MultiplyAdd(x.data(), y.data(), -2.0);
     EXPECT_LT((y - (VectorX::Ones(40) - 2.0 * dense * x)).norm(), 1e-12 * (dense * x).norm());
+    // two bands in one pass (K q + C v), of the same and of another bandwidth
+    const VectorX v = VectorX::LinSpaced(40, 3.0, -0.5);
+    for (int bc : {b, b == 1 ? 2 : b - 1}) {
+      const Sparse c = RandomBand(40, bc, 11u + static_cast<unsigned>(bc));
+      SymmetricBand damping;
+      ASSERT_TRUE(SymmetricBand::FromSparse(c, 32, damping));
+      VectorX both = VectorX::Ones(40);
+      SymmetricBand::MultiplyAdd(band, x.data(), &damping, v.data(), both.data(), -2.0);
+      const VectorX expected = VectorX::Ones(40) - 2.0 * (dense * x + MatrixX(c) * v);
+      EXPECT_LT((both - expected).norm(), 1e-12 * expected.norm()) << "b = " << b << ", c = " << bc;
+    }
     ASSERT_TRUE(band.FactorCholesky());
     VectorX z = x;
     band.SolveInPlace(z.data());

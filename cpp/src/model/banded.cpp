@@ -20,15 +20,81 @@ bool SymmetricBand::FromSparse(const Sparse& a, int max_bandwidth, SymmetricBand
   return true;
 }
 
-void SymmetricBand::MultiplyAdd(const double* x, double* y, double scale) const {
-  const int w = 2 * b_ + 1;
-  for (int i = 0; i < n_; ++i) {
-    const double* r = full_.data() + static_cast<size_t>(i) * w;
-    const int d0 = std::max(-b_, -i), d1 = std::min(b_, n_ - 1 - i);
+namespace {
+
+// y[i] += scale (A x + B v)[i] for the rows i in [begin, end) whose bands lie inside the matrix
+// (b <= i < n - b): a fixed-length dot product per row, unrolled for the half bandwidth B.
+// `second` null: A x alone.
+template <int B>
+void InteriorRows(const double* first, const double* x, const double* second, const double* v, double* y,
+                  double scale, int begin, int end) {
+  constexpr int w = 2 * B + 1;
+  for (int i = begin; i < end; ++i) {
+    const double* r = first + static_cast<size_t>(i) * w;
+    const double* xi = x + (i - B);
     double s = 0.0;
-    for (int d = d0; d <= d1; ++d) s += r[b_ + d] * x[i + d];
+    for (int d = 0; d < w; ++d) s += r[d] * xi[d];
+    if (second) {
+      const double* c = second + static_cast<size_t>(i) * w;
+      const double* vi = v + (i - B);
+      for (int d = 0; d < w; ++d) s += c[d] * vi[d];
+    }
     y[i] += scale * s;
   }
+}
+
+using InteriorKernel = void (*)(const double*, const double*, const double*, const double*, double*, double, int, int);
+
+InteriorKernel Interior(int b) {
+  switch (b) {
+    case 1: return InteriorRows<1>;
+    case 2: return InteriorRows<2>;
+    case 3: return InteriorRows<3>;
+    case 4: return InteriorRows<4>;
+    case 5: return InteriorRows<5>;
+    case 6: return InteriorRows<6>;
+    case 7: return InteriorRows<7>;
+    case 8: return InteriorRows<8>;
+    default: return nullptr;
+  }
+}
+
+}  // namespace
+
+void SymmetricBand::MultiplyAdd(const double* x, double* y, double scale) const {
+  MultiplyAdd(*this, x, nullptr, nullptr, y, scale);
+}
+
+void SymmetricBand::MultiplyAdd(const SymmetricBand& a, const double* x, const SymmetricBand* b, const double* v,
+                                double* y, double scale) {
+  if (b && (b->n_ != a.n_ || b->b_ != a.b_)) {  // different bands: one after the other
+    a.MultiplyAdd(x, y, scale);
+    b->MultiplyAdd(v, y, scale);
+    return;
+  }
+  const int n = a.n_, bw = a.b_, w = 2 * bw + 1;
+  const double* second = b ? b->full_.data() : nullptr;
+  // the rows whose band reaches past an end of the matrix, with their bounds
+  auto edge = [&](int i) {
+    const int d0 = std::max(-bw, -i), d1 = std::min(bw, n - 1 - i);
+    const double* r = a.full_.data() + static_cast<size_t>(i) * w + bw;
+    double s = 0.0;
+    for (int d = d0; d <= d1; ++d) s += r[d] * x[i + d];
+    if (second) {
+      const double* c = second + static_cast<size_t>(i) * w + bw;
+      for (int d = d0; d <= d1; ++d) s += c[d] * v[i + d];
+    }
+    y[i] += scale * s;
+  };
+  const InteriorKernel kernel = Interior(bw);
+  const int begin = std::min(bw, n), end = std::max(begin, n - bw);
+  if (!kernel) {
+    for (int i = 0; i < n; ++i) edge(i);
+    return;
+  }
+  for (int i = 0; i < begin; ++i) edge(i);
+  kernel(a.full_.data(), x, second, v, y, scale, begin, end);
+  for (int i = end; i < n; ++i) edge(i);
 }
 
 bool SymmetricBand::FactorCholesky() {

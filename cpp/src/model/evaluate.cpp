@@ -147,8 +147,8 @@ void CalcBodyForces(const Model& model, const State& state, Workspace& ws) {
     const int n = structures[s].num_dofs();
     const Structure& st = structures[s];
     if (!st.stiffness_band().empty()) {
-      st.stiffness_band().MultiplyAdd(state.q.data() + off, ws.f_bodies.data() + off, -1.0);
-      st.damping_band().MultiplyAdd(state.v.data() + off, ws.f_bodies.data() + off, -1.0);
+      SymmetricBand::MultiplyAdd(st.stiffness_band(), state.q.data() + off, &st.damping_band(),
+                                 state.v.data() + off, ws.f_bodies.data() + off, -1.0);
       continue;
     }
     auto f = ws.f_bodies.segment(off, n);
@@ -159,9 +159,22 @@ void CalcBodyForces(const Model& model, const State& state, Workspace& ws) {
 
 void CalcGeneralizedForces(const Model& model, const State& state, Workspace& ws) {
   const AssembledLinearForces& lf = model.linear_forces();
-  ws.f_elements = lf.preload;
-  ws.f_elements.noalias() -= lf.evaluation_stiffness * state.q;
-  ws.f_elements.noalias() -= lf.evaluation_damping * state.v;
+  {  // f = p - K q - C v, K and C on one pattern: one pass over the rows
+    const AssembledLinearForces::RowSparse& k = lf.evaluation_stiffness;
+    const int* outer = k.outerIndexPtr();
+    const int* inner = k.innerIndexPtr();
+    const double* kv = k.valuePtr();
+    const double* cv = lf.evaluation_damping.valuePtr();
+    const double* q = state.q.data();
+    const double* v = state.v.data();
+    const double* p = lf.preload.data();
+    double* f = ws.f_elements.data();
+    for (int i = 0; i < k.outerSize(); ++i) {
+      double s = p[i];
+      for (int e = outer[i]; e < outer[i + 1]; ++e) s -= kv[e] * q[inner[e]] + cv[e] * v[inner[e]];
+      f[i] = s;
+    }
+  }
   for (const AssembledLinearForces::Coupling& cp : lf.couplings) {
     const int m = static_cast<int>(cp.stiffness.size());
     auto u = ws.coupling_scratch.head(m);             // g_a q_b

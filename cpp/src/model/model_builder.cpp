@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "raildyn/force/constant_force.hpp"
 #include "raildyn/force/spring_damper.hpp"
@@ -344,10 +345,19 @@ void ModelBuilder::AssembleLinearForces(Model& m) {
   lf.stiffness.setFromTriplets(tk.begin(), tk.end());
   lf.damping.resize(n, n);
   lf.damping.setFromTriplets(tc.begin(), tc.end());
+  // K and C for stage 3 on one pattern, the union of theirs (an entry the other lacks stored as
+  // zero), so that K q + C v is one pass over the rows
+  const size_t k_entries = tk_eval.size(), c_entries = tc_eval.size();
+  for (size_t e = 0; e < c_entries; ++e) tk_eval.emplace_back(tc_eval[e].row(), tc_eval[e].col(), 0.0);
+  for (size_t e = 0; e < k_entries; ++e) tc_eval.emplace_back(tk_eval[e].row(), tk_eval[e].col(), 0.0);
   lf.evaluation_stiffness.resize(n, n);
   lf.evaluation_stiffness.setFromTriplets(tk_eval.begin(), tk_eval.end());
   lf.evaluation_damping.resize(n, n);
   lf.evaluation_damping.setFromTriplets(tc_eval.begin(), tc_eval.end());
+  lf.evaluation_stiffness.makeCompressed();
+  lf.evaluation_damping.makeCompressed();
+  if (lf.evaluation_stiffness.nonZeros() != lf.evaluation_damping.nonZeros())
+    throw std::logic_error("model builder: the assembled K and C of stage 3 differ in pattern");
   for (size_t k = 0; k < lf.couplings.size(); ++k) {
     AssembledLinearForces::Coupling& cp = lf.couplings[k];
     cp.rows.resize(static_cast<int>(coupling_rows[k].size()), cp.size);

@@ -23,8 +23,13 @@ class SymmetricBand {
   int size() const { return n_; }
   int bandwidth() const { return b_; }
   bool empty() const { return n_ == 0; }
-  /// y += scale A x (x, y of size n, not aliased). Each row is one independent dot product.
+  /// y += scale A x (x, y of size n, not aliased). Each row is one independent dot product (of
+  /// fixed length, unrolled, inside the matrix for half bandwidths up to 8).
   void MultiplyAdd(const double* x, double* y, double scale) const;
+  /// y += scale (A x + B v) in one pass over the rows when B (may be null: A x alone) has A's size
+  /// and half bandwidth (a structure's K q and C v), else one product after the other.
+  static void MultiplyAdd(const SymmetricBand& a, const double* x, const SymmetricBand* b, const double* v,
+                          double* y, double scale);
   /// Factorises A = L L^T (Cholesky, kept beside A); false if A is not positive definite.
   bool FactorCholesky();
   /// After FactorCholesky(): x <- A^-1 x, in place.

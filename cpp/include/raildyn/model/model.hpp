@@ -107,7 +107,7 @@ struct AssembledLinearForces {
   RowSparse stiffness;                 // K without the body blocks, n x n [N/m, ...]
   RowSparse damping;                   // C without the body blocks, n x n
   RowSparse evaluation_stiffness;      // K without the body blocks and the couplings (stage 3)
-  RowSparse evaluation_damping;        // C alike
+  RowSparse evaluation_damping;        // C alike, on K's pattern (compressed; entries one lacks are 0)
   std::vector<Coupling> couplings;     // per body with many coordinates coupled to other markers
   std::vector<BodyBlock> body_blocks;  // per body with a linear element on it (body order)
   VectorX preload;                     // p, n
