@@ -13,6 +13,7 @@ step-size convergence of the r.m.s. dynamic contact force (at h and h / 4).
     python3 bench/peers/rose_dd140.py                    # h = 2.5e-4 s, convergence at h / 4
     python3 bench/peers/rose_dd140.py --no-convergence   # the timed run only
     python3 bench/peers/rose_dd140.py --step 5e-6        # the step the pads needed before issue 16
+    python3 bench/peers/rose_dd140.py --no-convergence --repeat 12   # the run 12 times: its least wall time
 
 The step: ROSE's own 2.5e-4 s. imex_newmark integrates the rail with its sleepers as one implicit
 block (the pads and soil inside it) and the contacts' rail side through their Hertz tangent
@@ -150,6 +151,8 @@ def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--step", type=float, default=2.5e-4, help="imex_newmark step [s] (default ROSE's own)")
     ap.add_argument("--no-convergence", action="store_true", help="skip the run at step / 4")
+    ap.add_argument("--repeat", type=int, default=1, help="run the timed run this many times and report the least "
+                    "wall time (and the median; a shared host's speed varies between runs)")
     args = ap.parse_args(argv)
     wall, cpu = time.perf_counter(), time.process_time()
     model, wheels, contacts, statics = build()
@@ -158,14 +161,21 @@ def main(argv=None) -> dict:
     f0 = static_wheel_load()
     from raildyn import contact
 
-    forces, run_wall, run_cpu = run(model, contacts, statics.state, args.step)
+    walls = []
+    for _ in range(max(args.repeat, 1)):
+        forces, wall_once, cpu_once = run(model, contacts, statics.state, args.step)
+        if not walls or wall_once < min(walls):
+            run_cpu = cpu_once
+        walls.append(wall_once)
+    run_wall = min(walls)
     out = {
         "case": "ROSE-DD140",
         "peer": "PlatypusBytes/ROSE @ b92ff30 (PuggleSolvers 1.3.0)",
         "coordinates": model.num_coordinates,
         "integrator": {"method": "imex_newmark", "step": args.step, "steps": int(round(DURATION / args.step))},
         "raildyn": {"build_wall_s": build_wall, "build_cpu_s": build_cpu, "run_wall_s": run_wall,
-                    "run_cpu_s": run_cpu, "total_wall_s": build_wall + run_wall,
+                    "run_cpu_s": run_cpu, "total_wall_s": build_wall + run_wall, "runs": len(walls),
+                    "run_wall_median_s": float(np.median(walls)),
                     "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024},
         "peer_seconds": {"solver_wall": PEER_SOLVER_SECONDS, "process_wall": PEER_PROCESS_SECONDS},
         "ratio": {"peer_solver_over_raildyn_run": PEER_SOLVER_SECONDS / run_wall,
