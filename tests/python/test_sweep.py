@@ -18,6 +18,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+import re
+
 import pytest
 import yaml
 
@@ -169,12 +171,35 @@ def test_sweep_file_is_validated_with_field_paths(tmp_path):
     refused({**good, "parameters": [{"path": "vehicle.overrides.carbody.num_modes", "values": [4, "many"]}]},
             r"point 1 .*num_modes")
     refused("- just\n- a list\n", r"top level is list")
+    # a name that is a folder step would put the default output folder results/<name> elsewhere
+    for dots in (".", ".."):
+        refused({**good, "name": dots}, rf"field 'name' = '{re.escape(dots)}': .*folder step")
+    assert Sweep.from_dict({**good, "name": "v1.2-final", "base": str(base)}).name == "v1.2-final"
     (tmp_path / "huge.yaml").write_text("name: x\n" + "#" * 1_000_001)
     with pytest.raises(ModelError, match=r"expected at most 1000000"):
         Sweep.from_file(tmp_path / "huge.yaml")
     with pytest.raises(ModelError, match=r"not valid YAML.*python/object"):
         (tmp_path / "tag.yaml").write_text("name: !!python/object/apply:os.system ['true']\n")
         Sweep.from_file(tmp_path / "tag.yaml")
+
+
+def test_the_sweep_as_written_reads_back_as_the_same_sweep(tmp_path):
+    # OUT/sweep.yaml (Sweep.to_text: the spec and the base case in full, overrides applied, under
+    # base_case) is a sweep file: the same points, by their case texts' keys, without the base
+    # case's own file
+    base = _tiny().to_file(tmp_path / "tiny.yaml")
+    sweep = Sweep.from_dict({"name": "speeds", "base": base.name, "overrides": {"run": {"distance": 3.0}},
+                             "parameters": [{"path": "run.speed", "values": [60.0, 80.0]}]}, folder=tmp_path)
+    written = tmp_path / "out" / "sweep.yaml"
+    written.parent.mkdir()
+    written.write_text(sweep.to_text())
+    base.unlink()
+    again = Sweep.from_file(written)
+    assert [p.key for p in again.points()] == [p.key for p in sweep.points()]
+    assert again.base.run.distance == 3.0 and [p.case.run.speed for p in again.points()] == [60.0, 80.0]
+    written.write_text(sweep.to_text().replace("base_case:", "base_case: 3\nignored:", 1))
+    with pytest.raises(ModelError, match=r"field 'base_case' = 3: expected the base case's fields"):
+        Sweep.from_file(written)
 
 
 def test_reduction_of_a_results_file_and_the_post_hook(tmp_path):

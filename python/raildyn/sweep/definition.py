@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from raildyn.case import Case, flagship_case
 from raildyn.errors import ModelError
@@ -92,6 +92,14 @@ class SweepSpec(_Strict):
     realisations: int = Field(1, ge=1, le=MAX_POINTS)
     summary: SummarySpec = SummarySpec()
 
+    @field_validator("name")
+    @classmethod
+    def _not_a_folder_step(cls, name: str) -> str:
+        if set(name) == {"."}:
+            raise ValueError(f"name {name!r} is a folder step (the default output folder is results/<name>): "
+                             "expected a name with a letter, digit, '_' or '-'")
+        return name
+
     @model_validator(mode="after")
     def _consistent(self):
         labels = [p.label for p in self.parameters]
@@ -148,7 +156,17 @@ class Sweep:
     def from_dict(cls, data: dict, where: str = "sweep", folder: str | os.PathLike | None = None,
                   base: Case | None = None) -> Sweep:
         """A sweep from plain data; `base` (a Case) replaces the field ``base``, which is
-        otherwise ``flagship`` or a case file (relative to `folder`)."""
+        otherwise ``flagship`` or a case file (relative to `folder`). A ``base_case`` (the base
+        case in full, with the sweep's overrides applied, as :meth:`to_text` and a sweep's
+        ``OUT/sweep.yaml`` write it) is the base then, and the overrides are not applied again."""
+        if isinstance(data, dict) and "base_case" in data and base is None:
+            data = dict(data)
+            written = data.pop("base_case")
+            if not isinstance(written, dict):
+                raise ModelError(f"invalid sweep {where}: field 'base_case' = {short_repr(written)}: expected the "
+                                 "base case's fields (a mapping)")
+            base = Case.from_dict(written, f"{where}: field 'base_case'")
+            data.pop("overrides", None)  # already in base_case
         try:
             spec = SweepSpec.model_validate(data)
         except ValidationError as err:
