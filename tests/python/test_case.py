@@ -368,3 +368,28 @@ def test_speed_profile_errors():
         Case.from_dict({"run": {"speed": 50.0, "profile": {"distance": [0.0, 10.0], "speed": [10.0, 20.0]}}})
     with pytest.raises(rd.ModelError, match=r"field 'speed\[1\]' = 0 is invalid: expected a speed > 0 m/s"):
         rd.ModelBuilder().set_travel([0.0, 1.0], [1.0, 0.0])
+
+
+def test_every_shipped_case_file_validates_alone():
+    # what `raildyn validate FILE` checks (Case.check), on each case file the package ships: the
+    # studies' files too, which their studies vary (seed002_emu.yaml carries the 8 Hz isolated
+    # equipment that its fan excitation names; the study replaces it with each mounting)
+    from importlib import resources
+
+    from raildyn.studies.seed002 import equipment
+
+    library = resources.files("raildyn.library")
+    files = sorted([*library.joinpath("cases").iterdir(), *library.joinpath("studies").iterdir()], key=str)
+    files = [f for f in files if f.name.endswith(".yaml")]
+    assert {f.name for f in files} >= {"flagship.yaml", "seed002_emu.yaml"}
+    for f in files:
+        with resources.as_file(f) as path:
+            case = Case.from_file(path)
+        case.check()  # raises ModelError naming the field
+    with resources.as_file(library.joinpath("studies", "seed002_emu.yaml")) as path:
+        shipped = Case.from_file(path).vehicle.overrides["equipment"][0]
+    study = equipment(8.0)
+    for mount, expected in zip(shipped["mounts"], study["mounts"]):
+        np.testing.assert_allclose(mount["stiffness"], expected["stiffness"], rtol=1e-5)
+        np.testing.assert_allclose(mount["damping"], expected["damping"], rtol=1e-5)
+    np.testing.assert_allclose(shipped["inertia"], study["inertia"], rtol=1e-5)
