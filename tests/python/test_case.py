@@ -386,7 +386,7 @@ def test_every_shipped_case_file_validates_alone():
         with resources.as_file(f) as path:
             case = Case.from_file(path)
         case.check()  # raises ModelError naming the field
-    with resources.as_file(library.joinpath("studies", "seed002_emu.yaml")) as path:
+    with resources.as_file(library.joinpath("studies").joinpath("seed002_emu.yaml")) as path:
         shipped = Case.from_file(path).vehicle.overrides["equipment"][0]
     study = equipment(8.0)
     for mount, expected in zip(shipped["mounts"], study["mounts"]):
