@@ -108,7 +108,9 @@ ImexNewmarkIntegrator::ImexNewmarkIntegrator(std::shared_ptr<const Model> model,
     const int first = model_->structure_offset(model_->moving_markers()[static_cast<size_t>(mk.moving)].structure);
     for (Block& b : blocks_) {
       if (b.Local(first) < 0) continue;
-      ContactSlot c{slot, mk.moving};
+      ContactSlot c;
+      c.slot = slot;
+      c.moving = mk.moving;
       partner_of(slot, c);
       b.contact_slots.push_back(c);
       capacity += 6;
