@@ -55,6 +55,7 @@ InteriorKernel Interior(int b) {
     case 6: return InteriorRows<6>;
     case 7: return InteriorRows<7>;
     case 8: return InteriorRows<8>;
+    case 9: return InteriorRows<9>;
     default: return nullptr;
   }
 }
@@ -137,18 +138,21 @@ bool SymmetricBand::FactorCholesky() {
 // x_i <- r_i x_i - sum_d (l_id r_i) x_(i -+ d). The values accumulate in registers (x's rows may
 // alias, so accumulating in x would store and reload on every term) and the previous row's term
 // is taken last from a register: the chain from row to row is one multiply-add per column, the
-// other terms (rows computed two or more rows before) run beside it.
-template <int Step, int M>
+// other terms (rows computed two or more rows before) run beside it. B > 0 is the half bandwidth
+// fixed at compile time (the rows past the first B then have B terms, an unrolled loop); B = 0
+// reads it from `b`.
+template <int Step, int M, int B>
 static void Substitute(int n, int b, const double* rows, double* x, int stride, int c0) {
+  if (B > 0) b = B;
   const int w = b + 1;
   double previous[M] = {};
-  for (int k = 0; k < n; ++k) {
+  auto row = [&](int k, int terms) {
     const int i = Step > 0 ? k : n - 1 - k;
     const double* f = rows + static_cast<size_t>(i) * w;
     double* xi = x + static_cast<size_t>(i) * stride + c0;
     double t[M];
     for (int c = 0; c < M; ++c) t[c] = f[0] * xi[c];
-    for (int d = std::min(b, k); d >= 2; --d) {
+    for (int d = terms; d >= 2; --d) {
       const double l = f[d];
       const double* xd = x + static_cast<size_t>(i - Step * d) * stride + c0;
       for (int c = 0; c < M; ++c) t[c] -= l * xd[c];
@@ -158,13 +162,37 @@ static void Substitute(int n, int b, const double* rows, double* x, int stride, 
       previous[c] = t[c] - l1 * previous[c];
       xi[c] = previous[c];
     }
+  };
+  const int head = std::min(b, n);
+  for (int k = 0; k < head; ++k) row(k, k);
+  if (B > 0) {
+    for (int k = head; k < n; ++k) row(k, B);  // B a constant: the loop over d unrolls
+  } else {
+    for (int k = head; k < n; ++k) row(k, b);
   }
 }
 
+template <int M, int B>
+static void SolveColumns(int n, int b, const double* forward, const double* backward, double* x, int stride, int c0) {
+  Substitute<1, M, B>(n, b, forward, x, stride, c0);    // L Y = X
+  Substitute<-1, M, B>(n, b, backward, x, stride, c0);  // L^T Z = Y
+}
+
+// SolveColumns<M, B> for the half bandwidth b: fixed for b up to 9 (a 3D rail), else read at run time.
 template <int M>
 static void SolveColumns(int n, int b, const double* forward, const double* backward, double* x, int stride, int c0) {
-  Substitute<1, M>(n, b, forward, x, stride, c0);    // L Y = X
-  Substitute<-1, M>(n, b, backward, x, stride, c0);  // L^T Z = Y
+  switch (b) {
+    case 1: return SolveColumns<M, 1>(n, b, forward, backward, x, stride, c0);
+    case 2: return SolveColumns<M, 2>(n, b, forward, backward, x, stride, c0);
+    case 3: return SolveColumns<M, 3>(n, b, forward, backward, x, stride, c0);
+    case 4: return SolveColumns<M, 4>(n, b, forward, backward, x, stride, c0);
+    case 5: return SolveColumns<M, 5>(n, b, forward, backward, x, stride, c0);
+    case 6: return SolveColumns<M, 6>(n, b, forward, backward, x, stride, c0);
+    case 7: return SolveColumns<M, 7>(n, b, forward, backward, x, stride, c0);
+    case 8: return SolveColumns<M, 8>(n, b, forward, backward, x, stride, c0);
+    case 9: return SolveColumns<M, 9>(n, b, forward, backward, x, stride, c0);
+    default: return SolveColumns<M, 0>(n, b, forward, backward, x, stride, c0);
+  }
 }
 
 void SymmetricBand::SolveInPlace(double* x) const { SolveInPlace(x, 1); }

@@ -24,7 +24,7 @@ class SymmetricBand {
   int bandwidth() const { return b_; }
   bool empty() const { return n_ == 0; }
   /// y += scale A x (x, y of size n, not aliased). Each row is one independent dot product (of
-  /// fixed length, unrolled, inside the matrix for half bandwidths up to 8).
+  /// fixed length, unrolled, inside the matrix for half bandwidths up to 9).
   void MultiplyAdd(const double* x, double* y, double scale) const;
   /// y += scale (A x + B v) in one pass over the rows when B (may be null: A x alone) has A's size
   /// and half bandwidth (a structure's K q and C v), else one product after the other.
@@ -35,7 +35,8 @@ class SymmetricBand {
   /// After FactorCholesky(): x <- A^-1 x, in place.
   void SolveInPlace(double* x) const;
   /// The same for `columns` right-hand sides at once, stored by rows (x[i * columns + c]): the
-  /// substitutions' dependent chains run side by side (in passes of up to 8 columns).
+  /// substitutions' dependent chains run side by side (in passes of up to 8 columns; the rows'
+  /// terms unrolled for half bandwidths up to 9).
   void SolveInPlace(double* x, int columns) const;
 
  private:
