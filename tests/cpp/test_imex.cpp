@@ -408,6 +408,53 @@ TEST(ImexNewmark, ContactsImplicitOnBothSidesKeepSecondOrder) {
   EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.3);
 }
 
+// Samples of the wheel of samples::WheelOnTrack (Hertz contact N = (pen / 4e-8)^1.5, its weight):
+// per step, its acceleration from the step and N and the penetration at the step's end state.
+std::vector<std::vector<double>> WheelRun(double h, int steps, double gap, double speed) {
+  const auto model = samples::WheelOnTrack();
+  IntegratorOptions o;
+  o.method = "imex_newmark";
+  o.step = h;
+  RunOptions run;
+  run.t_end = h * steps;
+  run.output_interval = h;
+  Simulation sim(model, MakeIntegrator(model, o),
+                 ResolveSensors(*model, {{"a", "coordinate_acceleration", "wheel.z", ""},
+                                         {"N", "force", "contact", "N"},
+                                         {"pen", "force", "contact", "penetration"}}),
+                 run);
+  State s = model->MakeState();
+  s.q[model->FindCoordinate("wheel.z")] = -gap;  // z down: above its rail
+  s.v[model->FindCoordinate("wheel.z")] = speed;
+  std::vector<std::vector<double>> rows;
+  sim.Run(s, [&](const double*, const double* values, int n, int nc) {
+    for (int i = 0; i < n; ++i) rows.emplace_back(values + static_cast<size_t>(i) * nc, values + static_cast<size_t>(i + 1) * nc);
+  }, nullptr);
+  return rows;
+}
+
+TEST(ImexNewmark, HertzContactsSolvedToTheirPowerLawWithinTheStep) {
+  // The wheel's only forces are its weight W and the contact, so Newmark's step has
+  // m a_{n+1} = W - N(pen_{n+1}) exactly when the contact's power law is solved with the step
+  // (SolvePowerLaws); the linearly implicit step (the tangent at the predicted state) leaves
+  // N_p + k_p (pen_{n+1} - pen_p) in its place, off by the law's curvature, and a contact open at
+  // the predicted state met the rail only at the next step (one Newton iteration instead of
+  // SolvePowerLaws' 12: 0.40 W on the worst step here; measured 1.2e-14 W with them). The wheel
+  // starts 0.1 mm above its rail falling at 0.1 m/s, so the contact closes within a step and
+  // bounces (55 of 400 steps open); h = 5e-4 s. Consistency check: to 1e-6 of W on every step.
+  const double m = 900.0, w = m * 9.81;
+  const auto rows = WheelRun(5e-4, 400, 1e-4, 0.1);
+  int open = 0, closed = 0;
+  double worst = 0.0;
+  for (const auto& r : rows) {
+    worst = std::max(worst, std::abs(m * r[0] - (w - r[1])));
+    (r[2] > 0.0 ? closed : open) += 1;
+  }
+  EXPECT_LT(worst, 1e-6 * w);
+  EXPECT_GT(open, 0);
+  EXPECT_GT(closed, 100);
+}
+
 // Every sample of a run of `method` over `steps` steps of h (one sample per step) of the
 // channels: the body's velocity and acceleration, the chain node's acceleration.
 std::vector<std::vector<double>> SampledRun(const std::shared_ptr<const Model>& model, const std::string& method,

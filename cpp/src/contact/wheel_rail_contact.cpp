@@ -240,12 +240,17 @@ void WheelRailContact::DoCalcForces(const ElementInput& in, const ElementOutput&
   // (0, arm, r) from the axle, on the rail at (0, u, -h) from its axis. (The creep forces' slope
   // against the slip velocity is left out: given as Kalker's linear G a b c_ii / V it did not
   // raise the flagship's stable step, docs/engine.md.)
-  if (out.stiffness && normal > 0) {
-    const double k = 1.5 * normal / penetration;
+  // The power law N = (pen / compliance)^1.5 along n, given open too (a second point closing
+  // within a step is then solved with the step, not met as an impact at the next).
+  if (out.stiffness) {
+    const double k = normal > 0 ? 1.5 * normal / penetration : 0.0;
     const Vector3 n(0.0, s * sa, ca);
     for (int m = 0; m < 2; ++m) {
       out.stiffness[m].stiffness[2] = k;
       out.stiffness[m].axes.row(2) = n.transpose();
+      out.stiffness[m].approach[2] = penetration;  // the axle's motion along n adds to it
+      out.stiffness[m].coefficient[2] = std::pow(g.compliance, -1.5);
+      out.stiffness[m].exponent[2] = 1.5;
     }
     out.stiffness[0].offset = Vector3(0.0, u_head, -h);
     out.stiffness[1].offset = Vector3(0.0, g.arm, g.radius);

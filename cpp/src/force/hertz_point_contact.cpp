@@ -45,8 +45,14 @@ void HertzPointContact::DoCalcForces(const ElementInput& in, const ElementOutput
   out.wrenches[0] = Vector6::Zero();
   out.wrenches[0][2] = n;
   // the tangent against the compression (the wheel's z less the rail's): dN/d(delta) = 1.5 C_H sqrt(delta)
-  if (out.stiffness && delta > 0.0)
-    for (int m = 0; m < 2; ++m) out.stiffness[m].stiffness[2] = 1.5 * p_.constant * std::sqrt(delta);
+  // (N = C_H delta^1.5 with delta = z_1 - z_0: the power law, open or closed)
+  if (out.stiffness)
+    for (int m = 0; m < 2; ++m) {
+      if (delta > 0.0) out.stiffness[m].stiffness[2] = 1.5 * p_.constant * std::sqrt(delta);
+      out.stiffness[m].approach[2] = delta;
+      out.stiffness[m].coefficient[2] = p_.constant;
+      out.stiffness[m].exponent[2] = 1.5;
+    }
   out.outputs[0] = n;
   out.outputs[1] = delta;
   out.outputs[2] = Distance(in);

@@ -133,7 +133,9 @@ ImexNewmarkIntegrator::ImexNewmarkIntegrator(std::shared_ptr<const Model> model,
   partner_values_ = MatrixX::Zero(kPartnerMaxColumns, capacity);
   partner_w_ = MatrixX::Zero(kDenseLimit, capacity);
   s_ = MatrixX::Zero(capacity, capacity);
+  w_ = MatrixX::Zero(capacity, capacity);
   y_ = VectorX::Zero(capacity);
+  b_ = u_ = r_ = d_ = VectorX::Zero(capacity);
 }
 
 int ImexNewmarkIntegrator::Block::Local(int global) const {
@@ -188,6 +190,7 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
   const auto& slot_markers = model_->slot_markers();
   const double* pool = model_->jacobian_data();
   int m = 0;
+  bool any_power_law = false;
   for (int bi = 0; bi < static_cast<int>(blocks_.size()); ++bi) {
     Block& b = blocks_[static_cast<size_t>(bi)];
     b.first_term = m;
@@ -198,17 +201,31 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
       const int first = ws_.moving_first[mm], columns = ws_.moving_columns[mm];
       for (int axis = 0; axis < 6; ++axis) {
         const double kappa = beta_h2 * k.stiffness[axis] + gamma_h * k.damping[axis];
-        if (!(kappa > 0.0)) continue;
+        const bool power_law = k.exponent[axis] > 0.0 && k.coefficient[axis] > 0.0;  // open or closed
+        if (!(kappa > 0.0) && !power_law) continue;
         const Eigen::Matrix<double, 1, kLineMaxColumns> row = TangentDirection(k, axis).transpose() * ws_.moving_jacobians[mm];
         const auto rail = row.head(columns);  // evaluated once: the norm and the term's values read it
         if (rail.squaredNorm() == 0.0) continue;
         if (c.influence_first != first || c.influence_columns != columns) UpdateInfluence(b, c, first, columns);
         Term& t = terms_[static_cast<size_t>(m)];
-        t = Term{kappa, bi, ci, first, columns};
+        t = Term();
+        t.kappa = kappa;
+        t.block = bi;
+        t.contact = ci;
+        t.first = first;
+        t.columns = columns;
+        if (power_law) {
+          t.beta_h2 = beta_h2;
+          t.coefficient = k.coefficient[axis];
+          t.damping_h = gamma_h * k.damping[axis];
+          t.approach = k.approach[axis];
+          t.exponent = k.exponent[axis];
+          any_power_law = true;
+        }
         term_values_.col(m).head(columns) = c.sign * rail.transpose();
         if (c.partner >= 0) {
           const MarkerStiffness& kp = ws_.element_stiffness[static_cast<size_t>(c.partner_slot)];
-          if (kp.stiffness[axis] > 0.0 || kp.damping[axis] > 0.0) {
+          if (kp.stiffness[axis] > 0.0 || kp.damping[axis] > 0.0 || power_law) {
             const Marker& pm = model_->marker(MarkerIndex(slot_markers[static_cast<size_t>(c.partner_slot)]));
             const Vector6 d = TangentDirection(kp, axis);
             t.partner = c.partner;
@@ -224,10 +241,7 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
     b.step_terms = m - b.first_term;
     b.terms = std::max(b.terms, b.step_terms);
   }
-  for (int i = 0; i < m; ++i) {
-    s_.row(i).head(i + 1).setZero();
-    s_(i, i) = 1.0 / terms_[static_cast<size_t>(i)].kappa;
-  }
+  for (int i = 0; i < m; ++i) s_.row(i).head(i + 1).setZero();  // G^T A^-1 G first, K^-1 after
   // the blocks' parts: x_b = A_b^-1 r_b, G^T x, and G^T A^-1 G from the influence columns
   for (Block& b : blocks_) {
     if (b.contact_slots.empty()) continue;
@@ -275,26 +289,17 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
       s_(i, j) += partner_values_.col(j).head(tj.partner_columns).dot(wi.segment(tj.partner_first, tj.partner_columns));
     }
   }
-  // Cholesky S = L L^T in the lower triangle, then y <- S^-1 y
-  for (int j = 0; j < m; ++j) {
-    double d = s_(j, j);
-    for (int k = 0; k < j; ++k) d -= s_(j, k) * s_(j, k);
-    s_(j, j) = std::sqrt(d);
-    for (int i = j + 1; i < m; ++i) {
-      double v = s_(i, j);
-      for (int k = 0; k < j; ++k) v -= s_(i, k) * s_(j, k);
-      s_(i, j) = v / s_(j, j);
-    }
-  }
+  // y = (K^-1 + W)^-1 G^T x: the tangents' forces; the power-law terms' by Newton from there
   for (int i = 0; i < m; ++i) {
-    double v = y_[i];
-    for (int k = 0; k < i; ++k) v -= s_(i, k) * y_[k];
-    y_[i] = v / s_(i, i);
+    w_.row(i).head(i + 1) = s_.row(i).head(i + 1);
+    d_[i] = terms_[static_cast<size_t>(i)].kappa;
   }
-  for (int i = m - 1; i >= 0; --i) {
-    double v = y_[i];
-    for (int k = i + 1; k < m; ++k) v -= s_(k, i) * y_[k];
-    y_[i] = v / s_(i, i);
+  if (any_power_law) {
+    b_.head(m) = y_.head(m);
+    SolvePowerLaws(m);
+  } else {
+    FactorCapacitance(m, d_.data());
+    SolveCapacitance(m, y_.data());
   }
   // a = x - A^-1 G y: the blocks' from the influence columns (A_b^-1 g_t = A_b^-1 E g_t: per
   // contact with terms this step, one product of its columns with the sum of its terms' g_t y_t;
@@ -322,12 +327,132 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
   }
 }
 
+void ImexNewmarkIntegrator::FactorCapacitance(int m, const double* diagonal) {
+  // S = W + diag(1 / diagonal) = L L^T in the lower triangle of s_
+  for (int j = 0; j < m; ++j) {
+    double d = w_(j, j) + 1.0 / diagonal[j];
+    for (int k = 0; k < j; ++k) d -= s_(j, k) * s_(j, k);
+    s_(j, j) = std::sqrt(d);
+    for (int i = j + 1; i < m; ++i) {
+      double v = w_(i, j);
+      for (int k = 0; k < j; ++k) v -= s_(i, k) * s_(j, k);
+      s_(i, j) = v / s_(j, j);
+    }
+  }
+}
+
+void ImexNewmarkIntegrator::SolveCapacitance(int m, double* x) const {
+  for (int i = 0; i < m; ++i) {
+    double v = x[i];
+    for (int k = 0; k < i; ++k) v -= s_(i, k) * x[k];
+    x[i] = v / s_(i, i);
+  }
+  for (int i = m - 1; i >= 0; --i) {
+    double v = x[i];
+    for (int k = i + 1; k < m; ++k) v -= s_(k, i) * x[k];
+    x[i] = v / s_(i, i);
+  }
+}
+
+// The power-law terms (Hertz contacts) implicit beyond their tangent, open ones included. With
+// u = G^T a (each term's approach acceleration: its approach grows by beta h^2 u over the step) and
+// y(u) the terms' force increments over their forces at the predicted state (already in r), the
+// step's equations reduce to the m terms: R(u) = u + W y(u) - G^T x = 0, W = G^T A^-1 G. A linear
+// term has y = kappa u (its tangent); a power-law term
+//   y = F(xi0 + beta h^2 u) - F(xi0) + gamma h c u,   F(xi) = C max(xi, 0)^e,
+// whose slope D = beta h^2 F'(xi) + gamma h c falls as the contact unloads within the step and
+// rises as it loads or closes. (A linearly implicit step takes the tangent at the predicted state
+// for the whole step: on a lightly loaded Hertz contact, xi0 comparable to beta h^2 u, that is far
+// from the secant, and a contact open at the predicted state met its rail only at the next step,
+// as an impact: the flagship's step limit with two-point contact, docs/engine.md.) Newton from
+// u = 0 (whose first iterate is the linearly implicit step): (I + W D) du = -R by Gaussian
+// elimination with partial pivoting (D may vanish: an open contact), until every power-law term's
+// approach changes by less than 1e-12 m + 1e-9 |xi0|, at most kMaxContactNewton iterations (then
+// the last iterate is kept). Leaves the force increments in y_.
+void ImexNewmarkIntegrator::SolvePowerLaws(int m) {
+  constexpr int kMaxContactNewton = 12;
+  auto forces = [&]() {  // y(u) and D(u)
+    for (int i = 0; i < m; ++i) {
+      const Term& t = terms_[static_cast<size_t>(i)];
+      if (t.exponent <= 0.0) {
+        y_[i] = t.kappa * u_[i];
+        d_[i] = t.kappa;
+        continue;
+      }
+      const double f0 = t.approach > 0.0 ? t.coefficient * std::pow(t.approach, t.exponent) : 0.0;
+      const double xi = t.approach + t.beta_h2 * u_[i];
+      y_[i] = t.damping_h * u_[i] - f0;
+      d_[i] = t.damping_h;
+      if (xi > 0.0) {
+        const double p = t.coefficient * std::pow(xi, t.exponent - 1.0);
+        y_[i] += p * xi;
+        d_[i] += t.beta_h2 * t.exponent * p;
+      }
+    }
+  };
+  u_.head(m).setZero();
+  int iterations = 0;
+  for (; iterations < kMaxContactNewton; ++iterations) {
+    forces();
+    // R = u + W y - b (W symmetric, its lower triangle stored); the Jacobian I + W D into s_
+    for (int i = 0; i < m; ++i) {
+      double v = u_[i] - b_[i];
+      for (int j = 0; j < m; ++j) {
+        const double wij = j <= i ? w_(i, j) : w_(j, i);
+        v += wij * y_[j];
+        s_(i, j) = wij * d_[j] + (i == j ? 1.0 : 0.0);
+      }
+      r_[i] = -v;
+    }
+    // s_ du = r_: elimination with partial pivoting, in place (row swaps on s_ and r_)
+    for (int c = 0; c < m; ++c) {
+      int pivot = c;
+      for (int i = c + 1; i < m; ++i)
+        if (std::abs(s_(i, c)) > std::abs(s_(pivot, c))) pivot = i;
+      if (pivot != c) {
+        s_.row(c).head(m).swap(s_.row(pivot).head(m));
+        std::swap(r_[c], r_[pivot]);
+      }
+      for (int i = c + 1; i < m; ++i) {
+        const double f = s_(i, c) / s_(c, c);
+        if (f == 0.0) continue;
+        for (int j = c + 1; j < m; ++j) s_(i, j) -= f * s_(c, j);
+        r_[i] -= f * r_[c];
+      }
+    }
+    bool converged = true;
+    for (int i = m - 1; i >= 0; --i) {
+      double v = r_[i];
+      for (int j = i + 1; j < m; ++j) v -= s_(i, j) * r_[j];
+      r_[i] = v / s_(i, i);
+      const Term& t = terms_[static_cast<size_t>(i)];
+      if (t.exponent > 0.0 && std::abs(t.beta_h2 * r_[i]) > 1e-12 + 1e-9 * std::abs(t.approach)) converged = false;
+    }
+    u_.head(m) += r_.head(m);
+    if (converged && iterations > 0) {
+      ++iterations;
+      break;
+    }
+  }
+  forces();
+  contact_newton_iterations_ += iterations;
+  ++contact_newton_steps_;
+  contact_newton_most_ = std::max(contact_newton_most_, iterations);
+}
+
 // A contact's influence columns A_b^-1 E on its moving element's rows (first .. first + columns - 1
 // in q), solved through the block's band (all columns in one pass) or its own solver.
 void ImexNewmarkIntegrator::UpdateInfluence(Block& b, ContactSlot& c, int first, int columns) {
   c.influence_first = first;
   c.influence_columns = columns;
   for (int p = 0; p < columns; ++p) c.influence_rows[static_cast<size_t>(p)] = b.Local(first + p);
+  // another contact on the same element (a wheel's second point) has them already
+  for (const ContactSlot& o : b.contact_slots)
+    if (&o != &c && o.influence_first == first && o.influence_columns == columns) {
+      c.influence.leftCols(columns) = o.influence.leftCols(columns);
+      ++influence_copies_;
+      return;
+    }
   ++influence_updates_;
   if (!b.band.empty()) {
     double* data = b.scratch.data();  // size x columns, by rows
@@ -352,6 +477,8 @@ void ImexNewmarkIntegrator::Initialize(const State& initial) {
   t0_ = initial.time;
   steps_ = 0;
   evaluations_ = 0;
+  contact_newton_iterations_ = contact_newton_steps_ = 0;
+  contact_newton_most_ = 0;
   model_->CheckFinite(x_);
   ws_.skip_mass_blocks.clear();  // the initial accelerations of every coordinate, M^-1 f
   Evaluate(*model_, x_, ws_, EvaluationScope::kDynamics);
@@ -437,6 +564,11 @@ IntegratorStatistics ImexNewmarkIntegrator::Statistics() const {
           {"implicit_contacts", options_.implicit_contacts ? 1.0 : 0.0},
           {"implicit_contact_bodies", static_cast<double>(partners_.size())},
           {"implicit_influence_updates", static_cast<double>(influence_updates_)},
+          {"implicit_influence_copies", static_cast<double>(influence_copies_)},
+          {"implicit_contact_newton_steps", static_cast<double>(contact_newton_steps_)},
+          {"implicit_contact_newton_iterations_mean",
+           contact_newton_steps_ > 0 ? static_cast<double>(contact_newton_iterations_) / static_cast<double>(contact_newton_steps_) : 0.0},
+          {"implicit_contact_newton_iterations_most", static_cast<double>(contact_newton_most_)},
           {"implicit_largest_bandwidth", static_cast<double>(bandwidth)}};
   AddStageTimes(statistics);
   return statistics;

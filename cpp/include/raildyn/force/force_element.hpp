@@ -66,6 +66,15 @@ struct MarkerStiffness {
   Vector6 damping = Vector6::Zero();    // [N s/m, N m s/rad]
   Vector3 offset = Vector3::Zero();     // [m] where the translational axes act
   Matrix3 axes = Matrix3::Identity();   // the translational axes' directions, by rows
+  // A power law along an axis (a Hertz contact: exponent 1.5), for an integrator that solves the
+  // force implicitly beyond its tangent: F(xi) = coefficient max(xi, 0)^exponent for the approach
+  // xi = approach + the change of (x_1 - x_0) . axis (marker 1's motion less marker 0's), where
+  // `approach` is xi at the state (negative: open, a gap). An element gives the axis, its offset,
+  // approach and coefficient open or closed, so that a contact can close within a step; the
+  // tangent `stiffness` is F'(approach) (zero when open). Exponent 0: no power law.
+  Vector6 approach = Vector6::Zero();     // [m, rad]
+  Vector6 coefficient = Vector6::Zero();  // [N / m^exponent]
+  Vector6 exponent = Vector6::Zero();
 };
 
 /// Where an element writes.

@@ -44,7 +44,16 @@
 /// limits the step; the rest of the body's forces stay explicit. Any kappa >= 0 keeps the scheme
 /// consistent; the tangent keeps it stable. On the rail's side only, the wheel keeps f~_c and the
 /// split limits the step (omega h < 0.45 to 0.9 on a light rail point). gamma > 1/2 (with
-/// beta = (gamma + 1/2)^2 / 4) adds numerical dissipation at first order. `implicit_track = false`
+/// beta = (gamma + 1/2)^2 / 4) adds numerical dissipation at first order.
+/// A Hertz contact (MarkerStiffness::exponent > 0: N = C max(pen, 0)^e along n) is solved to its
+/// power law within the step, open or closed: the system reduces to the m terms,
+/// u + W y(u) = G^T x with W = G^T A^-1 G, u = G^T a the approach accelerations and y(u) the
+/// force increments F(pen~ + beta h^2 u) - F(pen~) (linear terms: kappa u), by Newton (a few m x m
+/// eliminations; SolvePowerLaws). The tangent alone, taken at the predictor for the whole step,
+/// lost stability where the penetration changes within a step by as much as it is (a lightly
+/// loaded second tread point: the flagship's 3e-4 s limit, a Nyquist-frequency mode of the rail
+/// under the wheel), and a contact open at the predictor met the rail only at the next step.
+/// `implicit_track = false`
 /// keeps only the structures' own K_s, C_s implicit (the method before issue 16: pads, supports
 /// and slabs explicit).
 #include <Eigen/Cholesky>
@@ -72,6 +81,9 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
  private:
   using Sparse = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
   void Step() override;
+  void FactorCapacitance(int m, const double* diagonal);  // s_ = w_ + diag(1 / diagonal), Cholesky in place
+  void SolveCapacitance(int m, double* x) const;          // x <- s_^-1 x with the factor
+  void SolvePowerLaws(int m);                             // Newton for the terms' forces y_ (power-law terms)
   const State& current_state() const override { return x_; }
   void ShiftTrack(int shifts) override;
   State x_;
@@ -102,6 +114,10 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
   // moving element's coordinates) and, if two-sided, its body part
   struct Term {
     double kappa = 0.0;
+    // a power-law axis (MarkerStiffness::exponent > 0): its force beyond the tangent, solved by
+    // Newton in SolvePowerLaws, open or closed
+    double beta_h2 = 0.0, coefficient = 0.0, damping_h = 0.0;  // beta h^2, C, gamma h c
+    double approach = 0.0, exponent = 0.0;
     int block = 0, contact = 0, first = 0, columns = 0;  // contact: into the block's contact_slots
     int partner = -1, partner_first = 0, partner_columns = 0;  // partner_first: in the body's mass block
   };
@@ -129,15 +145,19 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
   };
   void SolveContacts(double beta_h2, double gamma_h);
   void UpdateInfluence(Block& b, ContactSlot& c, int first, int columns);
-  long influence_updates_ = 0;
+  long influence_updates_ = 0, influence_copies_ = 0;
   static constexpr int kPartnerMaxColumns = 16;
   std::vector<Partner> partners_;
   std::vector<Term> terms_;      // capacity: 6 per contact slot
   MatrixX term_values_;          // kLineMaxColumns x capacity: g's rail part
   MatrixX partner_values_;       // kPartnerMaxColumns x capacity: g's body part
   MatrixX partner_w_;            // kDenseLimit x capacity: M_w^-1 g_w on the body's mass block
-  MatrixX s_;                    // K^-1 + G^T W, then its Cholesky factor (lower)
-  VectorX y_;
+  MatrixX s_;                    // K^-1 + G^T W, then its Cholesky factor (lower); the Newton's I + W D
+  MatrixX w_;                    // G^T A^-1 G (lower), kept for the power-law terms' Newton iterations
+  VectorX y_;                    // G^T x, then the terms' force increments y
+  VectorX b_, u_, r_, d_;        // the power-law Newton's G^T x, approach accelerations, step, slopes
+  long contact_newton_iterations_ = 0, contact_newton_steps_ = 0;
+  int contact_newton_most_ = 0;
   bool any_contacts_ = false;
   std::vector<char> skip_mass_blocks_;  // per mass block: solved here, not by the evaluation
   static constexpr int kDenseLimit = 64;
