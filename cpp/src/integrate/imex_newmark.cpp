@@ -123,11 +123,11 @@ ImexNewmarkIntegrator::ImexNewmarkIntegrator(std::shared_ptr<const Model> model,
     b.column = VectorX::Zero(b.size);
     b.scratch = VectorX::Zero(static_cast<Eigen::Index>(b.size) * kLineMaxColumns);
     for (ContactSlot& c : b.contact_slots) {
-      c.influence = MatrixX::Zero(b.size, kLineMaxColumns);
       c.weights = VectorX::Zero(kLineMaxColumns);
       c.influence_rows.assign(kLineMaxColumns, 0);
     }
   }
+  BuildInfluenceTables();
   terms_.assign(static_cast<size_t>(capacity), Term());
   term_values_ = MatrixX::Zero(kLineMaxColumns, capacity);
   partner_values_ = MatrixX::Zero(kPartnerMaxColumns, capacity);
@@ -256,7 +256,8 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
       y_[i] = gx;
       for (int j = b.first_term; j <= i; ++j) {
         const Term& tj = terms_[static_cast<size_t>(j)];
-        const MatrixX& influence = b.contact_slots[static_cast<size_t>(tj.contact)].influence;  // A_b^-1 E_j
+        const Eigen::Map<const MatrixX> influence(b.contact_slots[static_cast<size_t>(tj.contact)].influence, b.size,
+                                                  tj.columns);  // A_b^-1 E_j
         double gw = 0.0;
         for (int p = 0; p < ti.columns; ++p) {
           const int row = ci.influence_rows[static_cast<size_t>(p)];
@@ -316,7 +317,8 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
     }
     Eigen::Map<VectorX> x(b.rhs.data(), b.size);
     for (const ContactSlot& c : b.contact_slots)
-      if (c.active) x.noalias() -= c.influence.leftCols(c.influence_columns) * c.weights.head(c.influence_columns);
+      if (c.active)
+        x.noalias() -= Eigen::Map<const MatrixX>(c.influence, b.size, c.influence_columns) * c.weights.head(c.influence_columns);
     for (int i = 0; i < b.size; ++i) a_[b.coordinates[static_cast<size_t>(i)]] = x[i];
   }
   for (int i = 0; i < m; ++i) {
@@ -440,35 +442,86 @@ void ImexNewmarkIntegrator::SolvePowerLaws(int m) {
   contact_newton_most_ = std::max(contact_newton_most_, iterations);
 }
 
-// A contact's influence columns A_b^-1 E on its moving element's rows (first .. first + columns - 1
-// in q), solved through the block's band (all columns in one pass) or its own solver.
-void ImexNewmarkIntegrator::UpdateInfluence(Block& b, ContactSlot& c, int first, int columns) {
-  c.influence_first = first;
-  c.influence_columns = columns;
-  for (int p = 0; p < columns; ++p) c.influence_rows[static_cast<size_t>(p)] = b.Local(first + p);
-  // another contact on the same element (a wheel's second point) has them already
-  for (const ContactSlot& o : b.contact_slots)
-    if (&o != &c && o.influence_first == first && o.influence_columns == columns) {
-      c.influence.leftCols(columns) = o.influence.leftCols(columns);
-      ++influence_copies_;
-      return;
-    }
+// A_b^-1 E for the unit columns E of rows first .. first + columns - 1 (in q) into `out`
+// (size x columns, by columns): through the block's band (all columns in one pass) or its own solver.
+void ImexNewmarkIntegrator::SolveInfluence(Block& b, int first, int columns, double* out) {
+  Eigen::Map<MatrixX> influence(out, b.size, columns);
   ++influence_updates_;
   if (!b.band.empty()) {
     double* data = b.scratch.data();  // size x columns, by rows
     std::fill(data, data + static_cast<size_t>(b.size) * columns, 0.0);
-    for (int p = 0; p < columns; ++p) data[static_cast<size_t>(c.influence_rows[static_cast<size_t>(p)]) * columns + p] = 1.0;
+    for (int p = 0; p < columns; ++p) data[static_cast<size_t>(b.Local(first + p)) * columns + p] = 1.0;
     b.band.SolveInPlace(data, columns);
     for (int i = 0; i < b.size; ++i)
-      for (int p = 0; p < columns; ++p) c.influence(i, p) = data[static_cast<size_t>(i) * columns + p];
+      for (int p = 0; p < columns; ++p) influence(i, p) = data[static_cast<size_t>(i) * columns + p];
     return;
   }
   for (int p = 0; p < columns; ++p) {
     b.column.setZero();
-    b.column[c.influence_rows[static_cast<size_t>(p)]] = 1.0;
+    b.column[b.Local(first + p)] = 1.0;
     b.Solve(b.column.data());
-    c.influence.col(p) = b.column;
+    influence.col(p) = b.column;
   }
+}
+
+// Each block's table of influence columns: every element of the structures its contacts move on
+// (located at the element's middle), if the table fits kInfluenceTableBytes; else the contacts
+// keep their own columns (UpdateInfluence solves them as they enter an element).
+void ImexNewmarkIntegrator::BuildInfluenceTables() {
+  for (Block& b : blocks_) {
+    if (b.contact_slots.empty()) continue;
+    std::vector<std::pair<int, int>> elements;  // (first in q, columns)
+    std::vector<int> seen;
+    for (const ContactSlot& c : b.contact_slots) {
+      const StructureIndex si = model_->moving_markers()[static_cast<size_t>(c.moving)].structure;
+      if (std::find(seen.begin(), seen.end(), si.value()) != seen.end()) continue;
+      seen.push_back(si.value());
+      const Structure& st = model_->structure(si);
+      const VectorX& x = st.line().x;
+      for (Eigen::Index e = 0; e + 1 < x.size(); ++e) {
+        LinePoint point;
+        if (!st.LocateOnLine(0.5 * (x[e] + x[e + 1]), point)) continue;
+        elements.emplace_back(model_->structure_offset(si) + point.first, point.columns);
+      }
+    }
+    b.influence_table_column.assign(static_cast<size_t>(b.size), -1);
+    int total = 0;
+    for (const auto& [first, columns] : elements) {
+      const int local = b.Local(first);
+      bool inside = local >= 0;
+      for (int p = 0; p < columns && inside; ++p) inside = b.Local(first + p) >= 0;
+      if (!inside || b.influence_table_column[static_cast<size_t>(local)] >= 0) continue;
+      b.influence_table_column[static_cast<size_t>(local)] = total;
+      total += columns;
+    }
+    if (8.0 * static_cast<double>(b.size) * total > kInfluenceTableBytes) {
+      b.influence_table_column.assign(static_cast<size_t>(b.size), -1);
+      for (ContactSlot& c : b.contact_slots) c.own_influence = MatrixX::Zero(b.size, kLineMaxColumns);
+      continue;
+    }
+    b.influence_table = MatrixX::Zero(b.size, total);
+    for (const auto& [first, columns] : elements) {
+      const int column = b.influence_table_column[static_cast<size_t>(b.Local(first))];
+      if (column >= 0) SolveInfluence(b, first, columns, b.influence_table.col(column).data());
+    }
+  }
+}
+
+// A contact's influence columns A_b^-1 E on its moving element's rows (first .. first + columns - 1
+// in q): from the block's table, else solved into its own.
+void ImexNewmarkIntegrator::UpdateInfluence(Block& b, ContactSlot& c, int first, int columns) {
+  c.influence_first = first;
+  c.influence_columns = columns;
+  for (int p = 0; p < columns; ++p) c.influence_rows[static_cast<size_t>(p)] = b.Local(first + p);
+  const int local = b.Local(first);
+  const int column = b.influence_table_column.empty() ? -1 : b.influence_table_column[static_cast<size_t>(local)];
+  if (column >= 0) {
+    c.influence = b.influence_table.col(column).data();
+    return;
+  }
+  if (c.own_influence.size() == 0) c.own_influence = MatrixX::Zero(b.size, kLineMaxColumns);  // an element off the table
+  SolveInfluence(b, first, columns, c.own_influence.data());
+  c.influence = c.own_influence.data();
 }
 
 void ImexNewmarkIntegrator::Initialize(const State& initial) {
@@ -564,7 +617,6 @@ IntegratorStatistics ImexNewmarkIntegrator::Statistics() const {
           {"implicit_contacts", options_.implicit_contacts ? 1.0 : 0.0},
           {"implicit_contact_bodies", static_cast<double>(partners_.size())},
           {"implicit_influence_updates", static_cast<double>(influence_updates_)},
-          {"implicit_influence_copies", static_cast<double>(influence_copies_)},
           {"implicit_contact_newton_steps", static_cast<double>(contact_newton_steps_)},
           {"implicit_contact_newton_iterations_mean",
            contact_newton_steps_ > 0 ? static_cast<double>(contact_newton_iterations_) / static_cast<double>(contact_newton_steps_) : 0.0},

@@ -101,7 +101,8 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
     // A_b^-1 E on the rows E of its moving element now (first .. first + columns - 1 in q)
     int influence_first = -1, influence_columns = 0;
     std::vector<int> influence_rows;  // those rows in the block's order
-    MatrixX influence;                // size x kLineMaxColumns
+    const double* influence = nullptr;  // size x influence_columns, by columns: in the block's table or own
+    MatrixX own_influence;              // size x kLineMaxColumns, when the block keeps no table
     VectorX weights;                  // sum of its terms' g_t y_t this step, on those rows
     bool active = false;              // it has terms this step
   };
@@ -138,6 +139,11 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
     // the contacts on the block's rails and this step's tangent terms (SolveContacts)
     std::vector<ContactSlot> contact_slots;
     VectorX rhs;                  // r_b, then x_b = A_b^-1 r_b
+    // A_b^-1 E for every element of its structures, computed once (A_b is constant) when it
+    // fits kInfluenceTableBytes: by the element's first row in the block, its first column in
+    // the table (-1: none); else each contact solves its own when it enters an element
+    MatrixX influence_table;
+    std::vector<int> influence_table_column;
     VectorX column;               // one influence column, for a block without a band
     VectorX scratch;              // the influence columns by rows, for the band: size x kLineMaxColumns
     int first_term = 0, step_terms = 0;  // this step's terms first_term .. + step_terms - 1
@@ -145,7 +151,7 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
   };
   void SolveContacts(double beta_h2, double gamma_h);
   void UpdateInfluence(Block& b, ContactSlot& c, int first, int columns);
-  long influence_updates_ = 0, influence_copies_ = 0;
+  long influence_updates_ = 0;  // influence solves (the tables' included)
   static constexpr int kPartnerMaxColumns = 16;
   std::vector<Partner> partners_;
   std::vector<Term> terms_;      // capacity: 6 per contact slot
@@ -161,6 +167,9 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
   bool any_contacts_ = false;
   std::vector<char> skip_mass_blocks_;  // per mass block: solved here, not by the evaluation
   static constexpr int kDenseLimit = 64;
+  static constexpr double kInfluenceTableBytes = 64e6;  // per block
+  void SolveInfluence(Block& b, int first, int columns, double* out);  // A_b^-1 E into out (size x columns)
+  void BuildInfluenceTables();
   static constexpr int kMaxBandwidth = 32;
   std::vector<Block> blocks_;
   VectorX rhs_;
