@@ -408,29 +408,35 @@ TEST(ImexNewmark, ContactsImplicitOnBothSidesKeepSecondOrder) {
   EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.3);
 }
 
-// Samples of the wheel of samples::WheelOnTrack (Hertz contact N = (pen / 4e-8)^1.5, its weight):
-// per step, its acceleration from the step and N and the penetration at the step's end state.
+// Every sample of a run of `o` from `start` over `steps` steps (one sample per step) of `channels`.
+std::vector<std::vector<double>> EveryStep(const std::shared_ptr<const Model>& model, const IntegratorOptions& o,
+                                           int steps, const std::vector<SensorSpec>& channels, State start) {
+  RunOptions run;
+  run.t_end = o.step * steps;
+  run.output_interval = o.step;
+  Simulation sim(model, MakeIntegrator(model, o), ResolveSensors(*model, channels), run);
+  std::vector<std::vector<double>> rows;
+  sim.Run(start, [&](const double*, const double* values, int n, int nc) {
+    for (int i = 0; i < n; ++i) rows.emplace_back(values + static_cast<size_t>(i) * nc, values + static_cast<size_t>(i + 1) * nc);
+  }, nullptr);
+  return rows;
+}
+
+// The wheel of samples::WheelOnTrack (Hertz contact N = (pen / 4e-8)^1.5, its weight) starting
+// `gap` above its rail at `speed` downwards: per step its acceleration from the step, and N and
+// the penetration at the step's end state.
 std::vector<std::vector<double>> WheelRun(double h, int steps, double gap, double speed) {
   const auto model = samples::WheelOnTrack();
   IntegratorOptions o;
   o.method = "imex_newmark";
   o.step = h;
-  RunOptions run;
-  run.t_end = h * steps;
-  run.output_interval = h;
-  Simulation sim(model, MakeIntegrator(model, o),
-                 ResolveSensors(*model, {{"a", "coordinate_acceleration", "wheel.z", ""},
-                                         {"N", "force", "contact", "N"},
-                                         {"pen", "force", "contact", "penetration"}}),
-                 run);
   State s = model->MakeState();
   s.q[model->FindCoordinate("wheel.z")] = -gap;  // z down: above its rail
   s.v[model->FindCoordinate("wheel.z")] = speed;
-  std::vector<std::vector<double>> rows;
-  sim.Run(s, [&](const double*, const double* values, int n, int nc) {
-    for (int i = 0; i < n; ++i) rows.emplace_back(values + static_cast<size_t>(i) * nc, values + static_cast<size_t>(i + 1) * nc);
-  }, nullptr);
-  return rows;
+  return EveryStep(model, o, steps,
+                   {{"a", "coordinate_acceleration", "wheel.z", ""}, {"N", "force", "contact", "N"},
+                    {"pen", "force", "contact", "penetration"}},
+                   s);
 }
 
 TEST(ImexNewmark, HertzContactsSolvedToTheirPowerLawWithinTheStep) {
@@ -463,22 +469,13 @@ std::vector<std::vector<double>> SampledRun(const std::shared_ptr<const Model>& 
   o.method = method;
   o.step = h;
   o.step_accelerations = step_accelerations;
-  RunOptions run;
-  run.t_end = h * steps;
-  run.output_interval = h;
-  Simulation sim(model, MakeIntegrator(model, o),
-                 ResolveSensors(*model, {{"v", "coordinate_rate", "mass.z", ""},
-                                         {"a", "coordinate_acceleration", "mass.z", ""},
-                                         {"node", "coordinate_acceleration", "chain.z[3]", ""}}),
-                 run);
   State s = model->MakeState();
   s.v[model->FindCoordinate("mass.z")] = 0.1;
   s.q[model->FindCoordinate("chain.z[3]")] = 1e-3;
-  std::vector<std::vector<double>> rows;
-  sim.Run(s, [&](const double*, const double* values, int n, int nc) {
-    for (int i = 0; i < n; ++i) rows.emplace_back(values + static_cast<size_t>(i) * nc, values + static_cast<size_t>(i + 1) * nc);
-  }, nullptr);
-  return rows;
+  return EveryStep(model, o, steps,
+                   {{"v", "coordinate_rate", "mass.z", ""}, {"a", "coordinate_acceleration", "mass.z", ""},
+                    {"node", "coordinate_acceleration", "chain.z[3]", ""}},
+                   s);
 }
 
 TEST(ImexNewmark, SampledAccelerationsAreTheSteps) {
