@@ -181,11 +181,11 @@ Vector6 TangentDirection(const MarkerStiffness& k, int axis) {
 // Woodbury identity:
 //   x = A^-1 r,   (K^-1 + G^T A^-1 G) y = G^T x,   a = x - A^-1 G y
 // A block's part of A^-1 G lies in the span of A_b^-1 E, E the unit columns of the contacts'
-// moving elements' rows: each contact keeps these influence columns (a banded solve when it
-// enters another element, not every step; A_b is constant), so a step costs one banded solve of
+// moving elements' rows: A_b is constant, so each block keeps them for every element of its
+// rails, computed once (BuildInfluenceTables), and a contact points at its element's; a step costs one banded solve of
 // one right-hand side per block and, per contact in touch, a product with its few columns. A body's M_w^-1 r_w is its explicit acceleration, already in a_.
 // K^-1 + G^T A^-1 G is symmetric positive definite (A^-1 is); its Cholesky factor is formed in
-// place. Writes a into a_.
+// place, or, with power-law terms, SolvePowerLaws solves the terms' forces. Writes a into a_.
 void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
   const auto& slot_markers = model_->slot_markers();
   const double* pool = model_->jacobian_data();

@@ -37,8 +37,8 @@
 /// (J_r the moving marker's Jacobian now, J_w the body marker's), solved by the Sherman-Morrison-
 /// Woodbury identity: x = A^-1 f~ (a banded solve per block; M_w^-1 f~_w is the body's explicit
 /// acceleration), (K^-1 + G^T A^-1 G) y = G^T x, a = x - A^-1 G y, a block's A_b^-1 G from each
-/// contact's influence columns A_b^-1 E on its moving element's rows (solved when it enters an
-/// element). The contact's force at t_{n+1} is then f~_c - k g^T (q_{n+1} - q~) - c g^T (v_{n+1}
+/// contact's influence columns A_b^-1 E on its moving element's rows (computed once for every
+/// element of the block's rails). The contact's force at t_{n+1} is then f~_c - k g^T (q_{n+1} - q~) - c g^T (v_{n+1}
 /// - v~) on both sides, its linearisation about the predictor: equal and opposite, and the wheel
 /// on its contact spring (the flagship's 528 Hz wheelset roll, TTB-2D's tied wheel) no longer
 /// limits the step; the rest of the body's forces stay explicit. Any kappa >= 0 keeps the scheme
