@@ -265,6 +265,45 @@ def imex_wheel() -> list[Check]:
     return out
 
 
+@case("track.imex.flagship_step", AREA, "the flagship (two-point S1002/60E1 contact, slab track) at 4e-4 s "
+      "against Zhai's method")
+def imex_flagship_step() -> list[Check]:
+    """The shipped flagship case (the CRH3-type car at 350 km/h on CRTS II slab track, TB/T 3352,
+    S1002 on 60E1 with each wheel's second contact point) over 100 m with `imex_newmark` at
+    h = 4e-4 s against Zhai's method at 1e-5 s on the same case, both sampled at 500 Hz. With the
+    contacts' Hertz tangent alone this step diverged at 0.275 s (a lightly loaded second point whose
+    penetration changes within a step by as much as it is); with the Hertz law solved within the
+    step (docs/engine.md, "Hertz contacts solved to their law within the step") it runs, and over
+    the run's second half the r.m.s. of the 16 Q channels' fluctuation is within 1 % of Zhai's, the
+    mean sum of Q over the weight within 1e-3 of it, the largest Q within 5 %."""
+    from raildyn.case import flagship_case
+
+    def answer(integrator: dict) -> tuple[float, float, float]:
+        case = flagship_case().override({"run": {"distance": 100.0}, "solver": integrator, "outputs": {"rate": 500.0}})
+        built = case.build()
+        r = rd.simulate(built.model, 100.0 / case.run.speed, built.sensors, integrator=case.integrator(),
+                        output_rate=case.outputs.rate, initial_state=built.start, window=built.window)
+        q = np.array([r.dataset[n].values for n in r.dataset.data_vars if n.endswith(".Q")])
+        late = q[:, q.shape[1] // 2:]
+        p = case.vehicle_parameters()
+        mass = p.carbody.mass + 2 * p.bogie.mass + 4 * p.wheelset.mass + sum(e.mass for e in p.equipment)
+        mass += 8 * p.axle_box.mass if p.axle_box is not None else 0.0
+        fluctuation = float(np.sqrt(np.mean((late - late.mean(axis=1, keepdims=True)) ** 2)))
+        return float(late.sum(axis=0).mean() / (mass * 9.81)), fluctuation, float(q.max())
+
+    z_sum, z_rms, z_max = answer({"method": "zhai", "step": 1e-5})
+    i_sum, i_rms, i_max = answer({"method": "imex_newmark", "step": 4e-4})
+    source = "Zhai's method at h = 1e-5 s on the same case"
+    return [
+        Check("track.imex.flagship_step.sum_q", AREA, "mean sum of Q over the weight, imex 4e-4 s less Zhai 1e-5 s",
+              0.0, i_sum - z_sum, 1e-3, source, kind="consistency"),
+        Check("track.imex.flagship_step.fluctuation", AREA, "r.m.s. Q fluctuation, imex 4e-4 s over Zhai 1e-5 s",
+              1.0, i_rms / z_rms, 1e-2, source, relative=True, kind="consistency"),
+        Check("track.imex.flagship_step.max_q", AREA, "largest Q, imex 4e-4 s over Zhai 1e-5 s", 1.0, i_max / z_max,
+              5e-2, source, relative=True, kind="consistency"),
+    ]
+
+
 @case("track.imex.stiff_pads", AREA, "imex_newmark on ROSE's stiff, damped pads far beyond the explicit limit")
 def imex_stiff_pads() -> list[Check]:
     """ROSE's track (peer-cases.md 1.2: Euler-Bernoulli rail of 54.7 kg/m, consistent mass, 0.3 m
