@@ -184,8 +184,9 @@ Vector6 TangentDirection(const MarkerStiffness& k, int axis) {
 // moving elements' rows: A_b is constant, so each block keeps them for every element of its
 // rails, computed once (BuildInfluenceTables), and a contact points at its element's; a step costs one banded solve of
 // one right-hand side per block and, per contact in touch, a product with its few columns. A body's M_w^-1 r_w is its explicit acceleration, already in a_.
-// K^-1 + G^T A^-1 G is symmetric positive definite (A^-1 is); its Cholesky factor is formed in
-// place, or, with power-law terms, SolvePowerLaws solves the terms' forces. Writes a into a_.
+// W = G^T A^-1 G is assembled in w_; K^-1 + W is symmetric positive definite (A^-1 is), its
+// Cholesky factor formed in s_, or, with power-law terms, SolvePowerLaws solves the terms' forces.
+// Writes a into a_.
 void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
   const auto& slot_markers = model_->slot_markers();
   const double* pool = model_->jacobian_data();
@@ -220,6 +221,7 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
           t.damping_h = gamma_h * k.damping[axis];
           t.approach = k.approach[axis];
           t.exponent = k.exponent[axis];
+          t.force = t.approach > 0.0 ? t.coefficient * std::pow(t.approach, t.exponent) : 0.0;
           any_power_law = true;
         }
         term_values_.col(m).head(columns) = c.sign * rail.transpose();
@@ -241,7 +243,7 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
     b.step_terms = m - b.first_term;
     b.terms = std::max(b.terms, b.step_terms);
   }
-  for (int i = 0; i < m; ++i) s_.row(i).head(i + 1).setZero();  // G^T A^-1 G first, K^-1 after
+  for (int i = 0; i < m; ++i) w_.row(i).head(i + 1).setZero();  // W = G^T A^-1 G (lower)
   // the blocks' parts: x_b = A_b^-1 r_b, G^T x, and G^T A^-1 G from the influence columns
   for (Block& b : blocks_) {
     if (b.contact_slots.empty()) continue;
@@ -265,7 +267,7 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
           for (int q = 0; q < tj.columns; ++q) v += influence(row, q) * term_values_(q, j);
           gw += term_values_(p, i) * v;
         }
-        s_(i, j) += gw;
+        w_(i, j) += gw;
       }
     }
   }
@@ -287,18 +289,15 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
     for (int j = 0; j <= i; ++j) {
       const Term& tj = terms_[static_cast<size_t>(j)];
       if (tj.partner != ti.partner) continue;
-      s_(i, j) += partner_values_.col(j).head(tj.partner_columns).dot(wi.segment(tj.partner_first, tj.partner_columns));
+      w_(i, j) += partner_values_.col(j).head(tj.partner_columns).dot(wi.segment(tj.partner_first, tj.partner_columns));
     }
   }
   // y = (K^-1 + W)^-1 G^T x: the tangents' forces; the power-law terms' by Newton from there
-  for (int i = 0; i < m; ++i) {
-    w_.row(i).head(i + 1) = s_.row(i).head(i + 1);
-    d_[i] = terms_[static_cast<size_t>(i)].kappa;
-  }
   if (any_power_law) {
     b_.head(m) = y_.head(m);
     SolvePowerLaws(m);
   } else {
+    for (int i = 0; i < m; ++i) d_[i] = terms_[static_cast<size_t>(i)].kappa;
     FactorCapacitance(m, d_.data());
     SolveCapacitance(m, y_.data());
   }
@@ -381,9 +380,8 @@ void ImexNewmarkIntegrator::SolvePowerLaws(int m) {
         d_[i] = t.kappa;
         continue;
       }
-      const double f0 = t.approach > 0.0 ? t.coefficient * std::pow(t.approach, t.exponent) : 0.0;
       const double xi = t.approach + t.beta_h2 * u_[i];
-      y_[i] = t.damping_h * u_[i] - f0;
+      y_[i] = t.damping_h * u_[i] - t.force;
       d_[i] = t.damping_h;
       if (xi > 0.0) {
         const double p = t.coefficient * std::pow(xi, t.exponent - 1.0);

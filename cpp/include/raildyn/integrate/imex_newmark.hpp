@@ -118,7 +118,7 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
     // a power-law axis (MarkerStiffness::exponent > 0): its force beyond the tangent, solved by
     // Newton in SolvePowerLaws, open or closed
     double beta_h2 = 0.0, coefficient = 0.0, damping_h = 0.0;  // beta h^2, C, gamma h c
-    double approach = 0.0, exponent = 0.0;
+    double approach = 0.0, exponent = 0.0, force = 0.0;  // force: F(approach), at the predicted state
     int block = 0, contact = 0, first = 0, columns = 0;  // contact: into the block's contact_slots
     int partner = -1, partner_first = 0, partner_columns = 0;  // partner_first: in the body's mass block
   };
@@ -158,8 +158,8 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
   MatrixX term_values_;          // kLineMaxColumns x capacity: g's rail part
   MatrixX partner_values_;       // kPartnerMaxColumns x capacity: g's body part
   MatrixX partner_w_;            // kDenseLimit x capacity: M_w^-1 g_w on the body's mass block
-  MatrixX s_;                    // K^-1 + G^T W, then its Cholesky factor (lower); the Newton's I + W D
-  MatrixX w_;                    // G^T A^-1 G (lower), kept for the power-law terms' Newton iterations
+  MatrixX w_;                    // W = G^T A^-1 G (lower)
+  MatrixX s_;                    // the Cholesky factor of K^-1 + W (lower); the power-law Newton's I + W D
   VectorX y_;                    // G^T x, then the terms' force increments y
   VectorX b_, u_, r_, d_;        // the power-law Newton's G^T x, approach accelerations, step, slopes
   long contact_newton_iterations_ = 0, contact_newton_steps_ = 0;
