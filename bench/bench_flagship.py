@@ -36,12 +36,15 @@ import numpy as np
 G = 9.81
 
 
-def flagship(distance: float, integrator: str, step: float, modes: int | None = None, output_rate: float | None = None):
+def flagship(distance: float, integrator: str, step: float, modes: int | None = None, output_rate: float | None = None,
+             gamma: float | None = None):
     """The shipped flagship case with the benchmark's solver, distance and (optionally) carbody
-    modes and output rate."""
+    modes, output rate and Newmark gamma (with beta = (gamma + 1/2)^2 / 4)."""
     from raildyn.case import flagship_case
 
     changes: dict = {"run": {"distance": distance}, "solver": {"method": integrator, "step": step}}
+    if gamma is not None:
+        changes["solver"].update(gamma=gamma, beta=(gamma + 0.5) ** 2 / 4.0)
     base = flagship_case()
     if base.irregularity is not None and base.irregularity.length < distance + 500.0:
         # one realisation over the whole run (the shipped case's covers 10 km)
@@ -84,11 +87,13 @@ def main() -> None:
     ap.add_argument("--integrator", default="imex_newmark")
     ap.add_argument("--step", type=float, default=1e-4, help="[s]")
     ap.add_argument("--output-rate", type=float, default=None, help="[Hz] (default: the case's 2 kHz)")
+    ap.add_argument("--gamma", type=float, default=None,
+                    help="Newmark gamma, with beta = (gamma + 1/2)^2 / 4 (default: the case's 1/2)")
     ap.add_argument("--keep", type=Path, default=None, help="write the results here (default: a temporary file)")
     a = ap.parse_args()
     import raildyn as rd
 
-    case = flagship(a.distance, a.integrator, a.step, a.modes, a.output_rate)
+    case = flagship(a.distance, a.integrator, a.step, a.modes, a.output_rate, a.gamma)
     t0 = time.perf_counter()
     built = case.build()
     setup_s = time.perf_counter() - t0
@@ -121,6 +126,7 @@ def main() -> None:
     steps = round(t_end / a.step)
     out = {"benchmark": "flagship", "case": case.name, "distance_m": a.distance, "speed_m_s": case.run.speed,
            "simulated_s": round(t_end, 4), "integrator": a.integrator, "step_s": a.step,
+           "gamma": case.integrator().gamma,
            "carbody_modes": case.vehicle_parameters().carbody.num_modes,
            "irregularity": case.irregularity.spectrum if case.irregularity else None,
            "coordinates": built.model.num_coordinates, "internal_states": built.model.num_internal_states,

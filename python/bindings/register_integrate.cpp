@@ -18,6 +18,8 @@ void RegisterIntegrate(py::module_& m) {
       .def_readwrite("gamma", &IntegratorOptions::gamma)
       .def_readwrite("implicit_track", &IntegratorOptions::implicit_track)
       .def_readwrite("implicit_contacts", &IntegratorOptions::implicit_contacts)
+      .def_readwrite("implicit_stiff_couplings", &IntegratorOptions::implicit_stiff_couplings)
+      .def_readwrite("sequential_blocks", &IntegratorOptions::sequential_blocks)
       .def_readwrite("step_accelerations", &IntegratorOptions::step_accelerations)
       .def_readwrite("profile", &IntegratorOptions::profile)
       .def_readwrite("rho_infinity", &IntegratorOptions::rho_infinity)

@@ -43,6 +43,13 @@ class IntegratorSettings(BaseModel):
     implicit_contacts: bool = Field(True, description="imex_newmark: a contact on a flexible rail implicit on both "
                                     "sides (the wheelset or wheel solved with the rails through the contact's "
                                     "tangent); false: the rail's side only")
+    implicit_stiff_couplings: bool = Field(True, description="imex_newmark: explicit bodies joined by linear "
+                                           "couplings stiff at the step (a wheelset and its axle boxes on their "
+                                           "bearings) solved as one implicit group; false: explicit")
+    sequential_blocks: bool = Field(True, description="imex_newmark: the implicit blocks solved in sequence (slabs "
+                                    "and stiff groups, then the rails), each with its linear couplings to those "
+                                    "solved before it at the step's end (block Gauss-Seidel); false: every coupling "
+                                    "between blocks at the predictor (block Jacobi, conditionally stable)")
     step_accelerations: bool = Field(True, description="imex_newmark: the acceleration channels read the step's own "
                                      "accelerations a_{n+1} (the implicit blocks' from their solve, the explicit "
                                      "coordinates' M^-1 f at the predictor; no evaluation per sample); false: a whole "

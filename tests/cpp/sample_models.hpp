@@ -138,14 +138,16 @@ inline std::shared_ptr<WheelRailContact> FlatContact(const std::string& name, Ma
 /// A rail of 40 Euler-Bernoulli elements of 0.15 m (w, psi per node; lumped mass) on pads to
 /// sleepers on soil springs every fourth node, and a 900 kg wheel on a contact (`contact`: a flat
 /// wheel-rail contact by default) moving along it at 20 m/s: the linear track blocks, a moving
-/// marker and a contact on a flexible rail.
+/// marker and a contact on a flexible rail. With `box_mass` > 0 a vertical axle box of that mass
+/// hangs on the wheel through a bearing of `bearing` N/m (an assembled linear spring).
 using ContactFactory = std::shared_ptr<ForceElement> (*)(MarkerIndex rail_point, MarkerIndex axle);
 
 inline std::shared_ptr<ForceElement> FlatWheelRailContact(MarkerIndex rail_point, MarkerIndex axle) {
   return FlatContact("contact", rail_point, axle, 0.0);
 }
 
-inline std::shared_ptr<const Model> WheelOnTrack(ContactFactory contact = FlatWheelRailContact) {
+inline std::shared_ptr<const Model> WheelOnTrack(ContactFactory contact = FlatWheelRailContact, double box_mass = 0.0,
+                                                 double bearing = 0.0) {
   const int elements = 40;
   const double l = 0.15, ei = 6.4e6, rho_a = 60.0;
   const int n = 2 * (elements + 1);
@@ -196,6 +198,11 @@ inline std::shared_ptr<const Model> WheelOnTrack(ContactFactory contact = FlatWh
   const MarkerIndex axle = b.AddMarker("axle", wheel, Vector3::Zero());
   const MarkerIndex point = b.AddMovingMarker("rail_point", rail, 1.0);
   b.AddForceElement(contact(point, axle));
+  if (box_mass > 0.0) {
+    const BodyIndex box = b.AddBody(VerticalMass("box", box_mass, Vector3(1.0, 0.0, -0.46)));
+    b.AddForceElement(std::make_shared<SpringDamper>("bearing", b.AddMarker("box_centre", box, Vector3::Zero()), axle,
+                                                     VerticalSpringDamper(bearing, 0.0)));
+  }
   b.SetSpeed(20.0);
   return b.Finalize();
 }

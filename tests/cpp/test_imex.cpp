@@ -461,6 +461,65 @@ TEST(ImexNewmark, HertzContactsSolvedToTheirPowerLawWithinTheStep) {
   EXPECT_GT(closed, 100);
 }
 
+TEST(ImexNewmark, BodiesOnStiffCouplingsSolvedAsOneGroup) {
+  // A 150 kg axle box on a 1e9 N/m bearing under the 900 kg wheel of samples::WheelOnTrack: the
+  // pair's omega = sqrt(k (1/m_w + 1/m_b)) = 2789 rad/s, so at h = 1e-3 s omega h = 2.8, past the
+  // explicit limit of 2 (lambda = beta h^2 k / sqrt(m_w m_b) = 0.68 > kStiffCoupling). Explicit,
+  // the box diverges; as one implicit group with the wheel (StiffBodyGroups), solved with the rail
+  // through the contact's Woodbury, the run is stable and the wheel's deflection after 0.2 s is
+  // within 2 % of the explicit coordinates at h = 2e-5 s (omega h = 0.056). A consistency check.
+  const auto model = samples::WheelOnTrack(samples::FlatWheelRailContact, 150.0, 1e9);
+  IntegratorOptions o;
+  o.method = "imex_newmark";
+  o.step = 1e-3;
+  IntegratorStatistics st;
+  const State grouped = raildyn::Run(model, o, 0.2, {"wheel.z", 0.0}, {"box.z", 0.0}, &st);
+  EXPECT_EQ(st.at("implicit_stiff_groups"), 1.0);
+  EXPECT_EQ(st.at("implicit_contact_bodies"), 1.0);
+  o.implicit_stiff_couplings = false;
+  EXPECT_THROW(raildyn::Run(model, o, 0.2, {"wheel.z", 0.0}, {"box.z", 0.0}), DivergenceError);
+  o.step = 2e-5;
+  const State reference = raildyn::Run(model, o, 0.2, {"wheel.z", 0.0}, {"box.z", 0.0}, &st);
+  EXPECT_EQ(st.at("implicit_stiff_groups"), 0.0);  // lambda 2.7e-4 at this step: explicit
+  const int wheel = model->FindCoordinate("wheel.z");
+  EXPECT_GT(reference.q[wheel], 1e-5);  // settled on its rail
+  EXPECT_NEAR(grouped.q[wheel], reference.q[wheel], 0.02 * reference.q[wheel]);
+}
+
+TEST(ImexNewmark, BlocksSolvedInSequenceStableWhereTheirSplitIsNot) {
+  // ModalSlabOnRail: two 10 kg rail nodes on 60 MN/m, 50 kN s/m pads to a modal slab of unit
+  // modal masses (its own block). Split at the predictor (block Jacobi), the step's M' = M -
+  // (beta h^2 K_off + gamma h C_off) is indefinite once beta h^2 k + gamma h c exceeds the
+  // geometric mean of the masses it joins (40 kg at 1e-3 s against 10 kg rail nodes): the run
+  // diverges. Solved in sequence (the rail's right-hand side with the slab's a_{n+1}), the step is
+  // stable at 1e-3 s, within 1e-4 of Newmark's fully implicit method at the same step after 1 s,
+  // and converges to it at the second order (1e-4 and 5e-5 s against 1e-6 s over 20 ms). A
+  // consistency check (docs/engine.md, "Blocks in sequence").
+  const auto model = ModalSlabOnRail();
+  IntegratorOptions o;
+  o.method = "imex_newmark";
+  o.step = 1e-3;
+  IntegratorStatistics st;
+  const State s = raildyn::Run(model, o, 1.0, {"rail.w0", 0.01}, {"slab.mode0", 1e-4}, &st);
+  EXPECT_GT(st.at("implicit_block_couplings"), 0.0);
+  o.method = "newmark";
+  const State implicit = raildyn::Run(model, o, 1.0, {"rail.w0", 0.01}, {"slab.mode0", 1e-4});
+  EXPECT_LT((s.q - implicit.q).norm(), 1e-4 * implicit.q.norm());  // measured 1e-7
+  o.method = "imex_newmark";
+  o.sequential_blocks = false;
+  EXPECT_THROW(raildyn::Run(model, o, 1.0, {"rail.w0", 0.01}, {"slab.mode0", 1e-4}), DivergenceError);
+  o.sequential_blocks = true;
+  const auto at = [&](const std::string& method, double h) {
+    o.method = method;
+    o.step = h;
+    return raildyn::Run(model, o, 0.02, {"rail.w0", 0.01}, {"slab.mode0", 1e-4}).q;
+  };
+  const VectorX reference = at("newmark", 1e-6);
+  const double e1 = (at("imex_newmark", 1e-4) - reference).norm(), e2 = (at("imex_newmark", 5e-5) - reference).norm();
+  EXPECT_LT(e2, 1e-2 * reference.norm());
+  EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.3);
+}
+
 // Every sample of a run of `method` over `steps` steps of h (one sample per step) of the
 // channels: the body's velocity and acceleration, the chain node's acceleration.
 std::vector<std::vector<double>> SampledRun(const std::shared_ptr<const Model>& model, const std::string& method,

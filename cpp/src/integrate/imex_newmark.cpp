@@ -25,11 +25,11 @@ ImexNewmarkIntegrator::ImexNewmarkIntegrator(std::shared_ptr<const Model> model,
   a_ = VectorX::Zero(model_->num_coordinates());
   g_ = VectorX::Zero(model_->num_internal_states());
   const double h = step();
-  for (const LinearBlock& lb : LinearTrackBlocks(*model_, options_.implicit_track)) {
+  const auto add_block = [&](const LinearBlock& lb, bool group) {
     const Sparse lhs = lb.mass + (gamma * h) * lb.damping + (beta * h * h) * lb.stiffness;
     const auto failed = [&]() {
-      return SolverError("imex_newmark: the iteration matrix of the linear track block '" + lb.name +
-                         "' (M + gamma h C + beta h^2 K) could not be factorised: expected its mass, damping and "
+      return SolverError(std::string("imex_newmark: the iteration matrix of the ") + (group ? "stiff group '" : "linear track block '") +
+                         lb.name + "' (M + gamma h C + beta h^2 K) could not be factorised: expected its mass, damping and "
                          "stiffness positive semi-definite");
     };
     Block b;
@@ -39,6 +39,7 @@ ImexNewmarkIntegrator::ImexNewmarkIntegrator(std::shared_ptr<const Model> model,
     b.contiguous = lb.contiguous();
     b.structures = lb.structures;
     b.bodies = lb.bodies;
+    b.group = group;
     if (lb.structures > 0 && SymmetricBand::FromSparse(lhs, kMaxBandwidth, b.band)) {
       if (!b.band.FactorCholesky()) throw failed();
     } else if (lb.size() <= kDenseLimit) {
@@ -55,20 +56,30 @@ ImexNewmarkIntegrator::ImexNewmarkIntegrator(std::shared_ptr<const Model> model,
       for (int i = 0; i < b.size; ++i) b.local[static_cast<size_t>(b.coordinates[static_cast<size_t>(i)])] = i;
     }
     blocks_.push_back(std::move(b));
-  }
-  rhs_ = VectorX::Zero(model_->num_coordinates());
-  // the mass blocks whose coordinates all lie in implicit blocks: the evaluation leaves them
-  std::vector<char> implicit(static_cast<size_t>(model_->num_coordinates()), 0);
+  };
+  for (const LinearBlock& lb : LinearTrackBlocks(*model_, options_.implicit_track)) add_block(lb, false);
+  std::vector<char> implicit(static_cast<size_t>(model_->num_coordinates()), 0);  // in a track block
   for (const Block& b : blocks_)
     for (int c : b.coordinates) implicit[static_cast<size_t>(c)] = 1;
+  if (options_.implicit_stiff_couplings)
+    for (const LinearBlock& lb : StiffBodyGroups(*model_, h, beta, gamma, implicit, kDenseLimit)) add_block(lb, true);
+  rhs_ = VectorX::Zero(model_->num_coordinates());
+  // the mass blocks whose coordinates all lie in implicit blocks (the track's and the stiff groups'):
+  // the evaluation leaves them
+  std::vector<int> block_of(static_cast<size_t>(model_->num_coordinates()), -1);
+  for (size_t bi = 0; bi < blocks_.size(); ++bi)
+    for (int c : blocks_[bi].coordinates) block_of[static_cast<size_t>(c)] = static_cast<int>(bi);
   for (const MassBlock& mb : model_->mass_blocks()) {
     bool all = true;
-    for (int i = mb.offset; i < mb.offset + mb.size; ++i) all = all && implicit[static_cast<size_t>(i)];
+    for (int i = mb.offset; i < mb.offset + mb.size; ++i) all = all && block_of[static_cast<size_t>(i)] >= 0;
     skip_mass_blocks_.push_back(all ? 1 : 0);
   }
   // the contacts (dynamic elements on moving markers) on each block's structures, and the bodies
   // on their far side (implicit_contacts)
-  if (!options_.implicit_track) return;
+  if (!options_.implicit_track) {
+    BuildCouplings();
+    return;
+  }
   const auto& slot_markers = model_->slot_markers();
   std::vector<int> slot_element(slot_markers.size(), -1);
   for (size_t e = 0; e < model_->force_elements().size(); ++e) {
@@ -90,12 +101,31 @@ ImexNewmarkIntegrator::ImexNewmarkIntegrator(std::shared_ptr<const Model> model,
     for (size_t mb = 0; mb < mass_blocks.size(); ++mb) {
       const MassBlock& blk = mass_blocks[mb];
       if (pm.dof_offset < blk.offset || pm.dof_offset + pm.num_dofs > blk.offset + blk.size) continue;
-      if (blk.consistent >= 0 || blk.size > kDenseLimit || skip_mass_blocks_[mb]) return;
-      for (int i = blk.offset; i < blk.offset + blk.size; ++i)
-        if (implicit[static_cast<size_t>(i)]) return;
+      if (blk.consistent >= 0 || blk.size > kDenseLimit) return;
+      // its system: a stiff group (solved with its A_G^-1), else its own mass block
+      const int group = block_of[static_cast<size_t>(pm.dof_offset)];
+      if (group >= 0 && !blocks_[static_cast<size_t>(group)].group) return;  // on the track
+      for (int i = pm.dof_offset; i < pm.dof_offset + pm.num_dofs; ++i)
+        if (block_of[static_cast<size_t>(i)] != group) return;
+      const int key = group >= 0 ? static_cast<int>(mass_blocks.size()) + group : static_cast<int>(mb);
       int p = 0;
-      while (p < static_cast<int>(partners_.size()) && partners_[static_cast<size_t>(p)].mass_block != static_cast<int>(mb)) ++p;
-      if (p == static_cast<int>(partners_.size())) partners_.push_back({static_cast<int>(mb), blk.offset, blk.size, blk.diagonal});
+      while (p < static_cast<int>(partners_.size()) && partners_[static_cast<size_t>(p)].key != key) ++p;
+      if (p == static_cast<int>(partners_.size())) {
+        Partner pt;
+        pt.key = key;
+        if (group >= 0) {
+          const Block& g = blocks_[static_cast<size_t>(group)];
+          pt.coordinates = g.coordinates;
+          pt.inverse = g.inverse;
+        } else {
+          for (int i = blk.offset; i < blk.offset + blk.size; ++i) pt.coordinates.push_back(i);
+          pt.inverse = blk.diagonal ? MatrixX(model_->InverseMassDiagonal(static_cast<int>(mb)).asDiagonal())
+                                    : MatrixX(model_->InverseMassBlock(static_cast<int>(mb)));
+        }
+        partners_.push_back(std::move(pt));
+      }
+      const Partner& pt = partners_[static_cast<size_t>(p)];
+      c.partner_first = static_cast<int>(std::find(pt.coordinates.begin(), pt.coordinates.end(), pm.dof_offset) - pt.coordinates.begin());
       c.partner_slot = other;
       c.partner = p;
       return;
@@ -136,6 +166,90 @@ ImexNewmarkIntegrator::ImexNewmarkIntegrator(std::shared_ptr<const Model> model,
   w_ = MatrixX::Zero(capacity, capacity);
   y_ = VectorX::Zero(capacity);
   b_ = u_ = r_ = d_ = VectorX::Zero(capacity);
+  BuildCouplings();
+}
+
+// The blocks are solved in sequence: those without contacts (slabs, stiff groups) in their order,
+// then those with contacts (the rails, in SolveContacts). With sequential_blocks each block's
+// right-hand side is corrected by the linear couplings to the blocks solved before it,
+//   r_b = f~_b - sum_{j before b} (beta h^2 K_bj + gamma h C_bj) a_j,
+// so that those forces act at t_{n+1} on b (they are linear: f(q~) - K beta h^2 a - C gamma h a =
+// f(q_{n+1}, v_{n+1})), and at the predictor on the block solved first: one block Gauss-Seidel
+// sweep. K, C are the model's constant Jacobian (the assembled linear elements).
+void ImexNewmarkIntegrator::BuildCouplings() {
+  if (!options_.sequential_blocks) return;
+  const double h = step(), kq = options_.beta * h * h, kv = options_.gamma * h;
+  const int n = model_->num_coordinates();
+  std::vector<int> order(static_cast<size_t>(n), -1);  // each coordinate's block's place in the sequence
+  int place = 0;  // the blocks with contacts last, all at one place: SolveContacts solves them together
+  for (const Block& b : blocks_)
+    if (b.contact_slots.empty()) {
+      for (int c : b.coordinates) order[static_cast<size_t>(c)] = place;
+      ++place;
+    }
+  for (const Block& b : blocks_)
+    if (!b.contact_slots.empty())
+      for (int c : b.coordinates) order[static_cast<size_t>(c)] = place;
+  const ConstantJacobian& jac = model_->constant_jacobian();
+  for (Block& b : blocks_) {
+    const int mine = order[static_cast<size_t>(b.coordinates.front())];
+    // (row in b, column in q) -> value, then one dense piece per earlier block: its rows with
+    // entries by its columns with entries (a rail's pads over one slab by the slab's modes)
+    std::vector<std::pair<std::pair<int, int>, double>> entries;
+    for (const auto* matrix : {&jac.stiffness, &jac.damping}) {
+      const double factor = matrix == &jac.stiffness ? kq : kv;
+      for (int c = 0; c < matrix->outerSize(); ++c) {
+        const int other = order[static_cast<size_t>(c)];
+        if (other < 0 || other >= mine) continue;
+        for (Sparse::InnerIterator it(*matrix, c); it; ++it) {
+          const int row = b.Local(static_cast<int>(it.row()));
+          if (row >= 0 && it.value() != 0.0) entries.push_back({{row, c}, factor * it.value()});
+        }
+      }
+    }
+    std::vector<int> sources;
+    for (const auto& e : entries) {
+      const int source = order[static_cast<size_t>(e.first.second)];
+      if (std::find(sources.begin(), sources.end(), source) == sources.end()) sources.push_back(source);
+    }
+    for (int source : sources) {
+      Coupling piece;
+      for (const auto& e : entries) {
+        if (order[static_cast<size_t>(e.first.second)] != source) continue;
+        piece.rows.push_back(e.first.first);
+        piece.columns.push_back(e.first.second);
+      }
+      for (auto* v : {&piece.rows, &piece.columns}) {
+        std::sort(v->begin(), v->end());
+        v->erase(std::unique(v->begin(), v->end()), v->end());
+      }
+      piece.values = MatrixX::Zero(static_cast<Eigen::Index>(piece.rows.size()), static_cast<Eigen::Index>(piece.columns.size()));
+      for (const auto& e : entries) {
+        if (order[static_cast<size_t>(e.first.second)] != source) continue;
+        const auto r = std::lower_bound(piece.rows.begin(), piece.rows.end(), e.first.first) - piece.rows.begin();
+        const auto c = std::lower_bound(piece.columns.begin(), piece.columns.end(), e.first.second) - piece.columns.begin();
+        piece.values(r, c) += e.second;
+      }
+      piece.contiguous = piece.columns.back() - piece.columns.front() + 1 == static_cast<int>(piece.columns.size());
+      piece.gathered = VectorX::Zero(static_cast<Eigen::Index>(piece.columns.size()));
+      piece.product = VectorX::Zero(static_cast<Eigen::Index>(piece.rows.size()));
+      couplings_ += static_cast<int>(piece.values.size());
+      b.couplings.push_back(std::move(piece));
+    }
+  }
+}
+
+void ImexNewmarkIntegrator::Block::Couple(const VectorX& a, double* x) {
+  for (Coupling& c : couplings) {
+    const int n = static_cast<int>(c.columns.size());
+    if (c.contiguous) {
+      c.product.noalias() = c.values * a.segment(c.columns.front(), n);
+    } else {
+      for (int k = 0; k < n; ++k) c.gathered[k] = a[c.columns[static_cast<size_t>(k)]];
+      c.product.noalias() = c.values * c.gathered;
+    }
+    for (size_t r = 0; r < c.rows.size(); ++r) x[c.rows[r]] -= c.product[static_cast<Eigen::Index>(r)];
+  }
 }
 
 int ImexNewmarkIntegrator::Block::Local(int global) const {
@@ -157,6 +271,9 @@ void ImexNewmarkIntegrator::Block::Solve(double* x) {
 }
 
 namespace {
+
+// xi^(e - 1) for xi > 0: a square root for Hertz's e = 3/2 (a third of std::pow's time)
+inline double PowerLess1(double xi, double e) { return e == 1.5 ? std::sqrt(xi) : std::pow(xi, e - 1.0); }
 
 // The direction of a MarkerStiffness's axis in its marker's motion: [n_a; offset x n_a] for a
 // translation (n_a the row of its axes), e_a for a rotation.
@@ -221,7 +338,7 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
           t.damping_h = gamma_h * k.damping[axis];
           t.approach = k.approach[axis];
           t.exponent = k.exponent[axis];
-          t.force = t.approach > 0.0 ? t.coefficient * std::pow(t.approach, t.exponent) : 0.0;
+          t.force = t.approach > 0.0 ? t.coefficient * t.approach * PowerLess1(t.approach, t.exponent) : 0.0;
           any_power_law = true;
         }
         term_values_.col(m).head(columns) = c.sign * rail.transpose();
@@ -231,7 +348,7 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
             const Marker& pm = model_->marker(MarkerIndex(slot_markers[static_cast<size_t>(c.partner_slot)]));
             const Vector6 d = TangentDirection(kp, axis);
             t.partner = c.partner;
-            t.partner_first = pm.dof_offset - partners_[static_cast<size_t>(c.partner)].offset;
+            t.partner_first = c.partner_first;
             t.partner_columns = pm.num_dofs;
             for (int p = 0; p < pm.num_dofs; ++p)
               partner_values_(p, m) = -c.sign * Eigen::Map<const Vector6>(pool + pm.jacobian_offset + 6 * p).dot(d);
@@ -249,6 +366,8 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
     if (b.contact_slots.empty()) continue;
     double* x = b.rhs.data();
     for (int i = 0; i < b.size; ++i) x[i] = ws_.f_total[b.coordinates[static_cast<size_t>(i)]];
+    b.Couple(a_, x);
+    if (!b.band.empty()) b.original = b.rhs;  // for the second solve, a = A^-1 (r - G y)
     b.Solve(x);
     for (int i = b.first_term; i < b.first_term + b.step_terms; ++i) {
       const Term& ti = terms_[static_cast<size_t>(i)];
@@ -271,21 +390,17 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
       }
     }
   }
-  // the bodies' parts: w_i = M_w^-1 g_i,w on the body's mass block, S_ij += g_j,w^T w_i, G^T x += g_i,w^T a_w
+  // the bodies' parts: w_i = A_w^-1 g_i,w on the body's system (its mass block, or its stiff group:
+  // A_G = M_G + gamma h C_G + beta h^2 K_G), S_ij += g_j,w^T w_i, G^T x += g_i,w^T a_w
   for (int i = 0; i < m; ++i) {
     const Term& ti = terms_[static_cast<size_t>(i)];
     if (ti.partner < 0) continue;
     const Partner& pt = partners_[static_cast<size_t>(ti.partner)];
-    auto wi = partner_w_.col(i).head(pt.size);
+    const int size = static_cast<int>(pt.coordinates.size());
+    auto wi = partner_w_.col(i).head(size);
     const auto gi = partner_values_.col(i).head(ti.partner_columns);
-    if (pt.diagonal) {
-      wi.setZero();
-      wi.segment(ti.partner_first, ti.partner_columns) =
-          model_->InverseMassDiagonal(pt.mass_block).segment(ti.partner_first, ti.partner_columns).cwiseProduct(gi);
-    } else {
-      wi.noalias() = model_->InverseMassBlock(pt.mass_block).middleCols(ti.partner_first, ti.partner_columns) * gi;
-    }
-    y_[i] += gi.dot(a_.segment(pt.offset + ti.partner_first, ti.partner_columns));
+    wi.noalias() = pt.inverse.middleCols(ti.partner_first, ti.partner_columns) * gi;
+    y_[i] += gi.dot(a_.segment(pt.coordinates[static_cast<size_t>(ti.partner_first)], ti.partner_columns));
     for (int j = 0; j <= i; ++j) {
       const Term& tj = terms_[static_cast<size_t>(j)];
       if (tj.partner != ti.partner) continue;
@@ -301,30 +416,45 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
     FactorCapacitance(m, d_.data());
     SolveCapacitance(m, y_.data());
   }
-  // a = x - A^-1 G y: the blocks' from the influence columns (A_b^-1 g_t = A_b^-1 E g_t: per
-  // contact with terms this step, one product of its columns with the sum of its terms' g_t y_t;
-  // measured faster than a second banded solve on the flagship), then the bodies'
+  // a = x - A^-1 G y: a banded block by a second solve, a = A_b^-1 (r_b - G_b y) (on the flagship's
+  // rails, b = 3, a solve costs less than the products of 16 contacts' influence columns over the
+  // whole rail); any other block from the influence columns (A_b^-1 g_t = A_b^-1 E g_t: per contact
+  // with terms this step, one product of its columns with the sum of its terms' g_t y_t); then the
+  // bodies'
   for (Block& b : blocks_) {
     if (b.contact_slots.empty()) continue;
     for (ContactSlot& c : b.contact_slots) c.active = false;
+    const bool resolve = !b.band.empty();
     for (int i = b.first_term; i < b.first_term + b.step_terms; ++i) {
       const Term& ti = terms_[static_cast<size_t>(i)];
       ContactSlot& c = b.contact_slots[static_cast<size_t>(ti.contact)];
+      if (resolve) {
+        for (int p = 0; p < ti.columns; ++p) b.original[c.influence_rows[static_cast<size_t>(p)]] -= y_[i] * term_values_(p, i);
+        continue;
+      }
       if (!c.active) c.weights.setZero();
       c.active = true;
       c.weights.head(ti.columns) += y_[i] * term_values_.col(i).head(ti.columns);
     }
     Eigen::Map<VectorX> x(b.rhs.data(), b.size);
-    for (const ContactSlot& c : b.contact_slots)
-      if (c.active)
-        x.noalias() -= Eigen::Map<const MatrixX>(c.influence, b.size, c.influence_columns) * c.weights.head(c.influence_columns);
+    if (resolve) {
+      if (b.step_terms > 0) {
+        x = b.original;
+        b.Solve(x.data());
+      }
+    } else {
+      for (const ContactSlot& c : b.contact_slots)
+        if (c.active)
+          x.noalias() -= Eigen::Map<const MatrixX>(c.influence, b.size, c.influence_columns) * c.weights.head(c.influence_columns);
+    }
     for (int i = 0; i < b.size; ++i) a_[b.coordinates[static_cast<size_t>(i)]] = x[i];
   }
   for (int i = 0; i < m; ++i) {
     const Term& ti = terms_[static_cast<size_t>(i)];
     if (ti.partner < 0) continue;
     const Partner& pt = partners_[static_cast<size_t>(ti.partner)];
-    a_.segment(pt.offset, pt.size) -= y_[i] * partner_w_.col(i).head(pt.size);
+    for (size_t k = 0; k < pt.coordinates.size(); ++k)
+      a_[pt.coordinates[k]] -= y_[i] * partner_w_(static_cast<Eigen::Index>(k), i);
   }
 }
 
@@ -384,7 +514,7 @@ void ImexNewmarkIntegrator::SolvePowerLaws(int m) {
       y_[i] = t.damping_h * u_[i] - t.force;
       d_[i] = t.damping_h;
       if (xi > 0.0) {
-        const double p = t.coefficient * std::pow(xi, t.exponent - 1.0);
+        const double p = t.coefficient * PowerLess1(xi, t.exponent);
         y_[i] += p * xi;
         d_[i] += t.beta_h2 * t.exponent * p;
       }
@@ -553,16 +683,18 @@ void ImexNewmarkIntegrator::Step() {
   CheckFiniteEvaluation(*model_, p, ws_);
   a_ = ws_.accelerations;  // M^-1 f~: final for the explicit coordinates
   const auto solves_start = options_.profile ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point();
-  if (any_contacts_) SolveContacts(beta * h * h, gamma * h);
   for (Block& b : blocks_) {
     if (!b.contact_slots.empty()) continue;
-    // the block's right-hand side in its order, solved in place (a segment of a_ if contiguous)
+    // the block's right-hand side in its order, solved in place (a segment of a_ if contiguous);
+    // before the contacts, which read the stiff groups' accelerations
     double* x = b.contiguous ? a_.data() + b.offset : rhs_.data();
     for (int i = 0; i < b.size; ++i) x[i] = ws_.f_total[b.coordinates[static_cast<size_t>(i)]];
+    b.Couple(a_, x);
     b.Solve(x);
     if (!b.contiguous)
       for (int i = 0; i < b.size; ++i) a_[b.coordinates[static_cast<size_t>(i)]] = x[i];
   }
+  if (any_contacts_) SolveContacts(beta * h * h, gamma * h);
   if (options_.profile)
     solve_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - solves_start).count();
   x_.q.noalias() = p.q + (beta * h * h) * a_;
@@ -588,13 +720,14 @@ StabilityLimits ImexNewmarkIntegrator::stability_limits() const {
 std::vector<char> ImexNewmarkIntegrator::explicit_coordinates() const {
   std::vector<char> mask(static_cast<size_t>(model_->num_coordinates()), 1);
   for (const Block& b : blocks_)
-    for (int i = 0; i < b.size; ++i) mask[static_cast<size_t>(b.offset + i)] = 0;
+    for (int c : b.coordinates) mask[static_cast<size_t>(c)] = 0;
   return mask;
 }
 
 IntegratorStatistics ImexNewmarkIntegrator::Statistics() const {
-  int implicit_coordinates = 0, implicit_bodies = 0, contact_terms = 0, bandwidth = 0;
+  int implicit_coordinates = 0, implicit_bodies = 0, contact_terms = 0, bandwidth = 0, groups = 0;
   for (const Block& b : blocks_) {
+    groups += b.group ? 1 : 0;
     if (!b.band.empty()) bandwidth = std::max(bandwidth, b.band.bandwidth());
     implicit_coordinates += b.size;
     implicit_bodies += b.bodies;
@@ -614,6 +747,10 @@ IntegratorStatistics ImexNewmarkIntegrator::Statistics() const {
           {"implicit_contact_terms", static_cast<double>(contact_terms)},
           {"implicit_contacts", options_.implicit_contacts ? 1.0 : 0.0},
           {"implicit_contact_bodies", static_cast<double>(partners_.size())},
+          {"implicit_stiff_couplings", options_.implicit_stiff_couplings ? 1.0 : 0.0},
+          {"implicit_stiff_groups", static_cast<double>(groups)},
+          {"sequential_blocks", options_.sequential_blocks ? 1.0 : 0.0},
+          {"implicit_block_couplings", static_cast<double>(couplings_)},
           {"implicit_influence_updates", static_cast<double>(influence_updates_)},
           {"implicit_contact_newton_steps", static_cast<double>(contact_newton_steps_)},
           {"implicit_contact_newton_iterations_mean",

@@ -4,6 +4,9 @@
 #include <numeric>
 #include <queue>
 
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+
 namespace raildyn {
 
 namespace {
@@ -218,6 +221,87 @@ std::vector<LinearBlock> LinearTrackBlocks(const Model& m, bool track) {
            *std::min_element(b.coordinates.begin(), b.coordinates.end());
   });
   return blocks;
+}
+
+std::vector<LinearBlock> StiffBodyGroups(const Model& m, double h, double beta, double gamma,
+                                         const std::vector<char>& track_coordinates, int max_size) {
+  const int nb = static_cast<int>(m.bodies().size());
+  std::vector<int> body_of(static_cast<size_t>(m.num_coordinates()), -1);  // explicit bodies' coordinates
+  std::vector<Eigen::LLT<MatrixX>> mass(static_cast<size_t>(nb));
+  for (int o = 0; o < nb; ++o) {
+    const OwnerInfo info = Info(m, o);
+    bool track = false;
+    for (int i = info.offset; i < info.offset + info.size; ++i) track = track || track_coordinates[static_cast<size_t>(i)];
+    if (track || info.size == 0 || info.size > max_size) continue;
+    mass[static_cast<size_t>(o)].compute(m.bodies()[static_cast<size_t>(o)].MassMatrix());
+    if (mass[static_cast<size_t>(o)].info() != Eigen::Success) continue;
+    for (int i = info.offset; i < info.offset + info.size; ++i) body_of[static_cast<size_t>(i)] = o;
+  }
+  // beta h^2 K_ij + gamma h C_ij per pair (i < j) with a constant linear coupling
+  std::vector<std::pair<std::pair<int, int>, MatrixX>> pairs;
+  const ConstantJacobian& jac = m.constant_jacobian();
+  for (const auto* matrix : {&jac.stiffness, &jac.damping}) {
+    const double factor = matrix == &jac.stiffness ? beta * h * h : gamma * h;
+    for (int c = 0; c < matrix->outerSize(); ++c) {
+      const int j = body_of[static_cast<size_t>(c)];
+      if (j < 0) continue;
+      for (Eigen::SparseMatrix<double, Eigen::ColMajor, int>::InnerIterator it(*matrix, c); it; ++it) {
+        const int i = body_of[static_cast<size_t>(it.row())];
+        if (i < 0 || i >= j || it.value() == 0.0) continue;
+        auto found = std::find_if(pairs.begin(), pairs.end(), [&](const auto& p) { return p.first == std::make_pair(i, j); });
+        if (found == pairs.end()) {
+          pairs.push_back({{i, j}, MatrixX::Zero(Info(m, i).size, Info(m, j).size)});
+          found = pairs.end() - 1;
+        }
+        found->second(static_cast<int>(it.row()) - m.body_offset(BodyIndex(i)), c - m.body_offset(BodyIndex(j))) +=
+            factor * it.value();
+      }
+    }
+  }
+  std::vector<std::pair<double, std::pair<int, int>>> stiff;  // (lambda, pair), stiffest first
+  for (const auto& [ij, t] : pairs) {
+    const MatrixX li = mass[static_cast<size_t>(ij.first)].matrixL().solve(t);
+    const MatrixX scaled = mass[static_cast<size_t>(ij.second)].matrixL().solve(li.transpose()).transpose();
+    const double lambda = Eigen::JacobiSVD<MatrixX>(scaled).singularValues()(0);
+    if (lambda > kStiffCoupling) stiff.push_back({lambda, ij});
+  }
+  std::sort(stiff.begin(), stiff.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<int> root(static_cast<size_t>(nb)), size(static_cast<size_t>(nb), 0);
+  std::iota(root.begin(), root.end(), 0);
+  for (int o = 0; o < nb; ++o) size[static_cast<size_t>(o)] = Info(m, o).size;
+  const auto find = [&](int o) {
+    while (root[static_cast<size_t>(o)] != o) o = root[static_cast<size_t>(o)] = root[static_cast<size_t>(root[static_cast<size_t>(o)])];
+    return o;
+  };
+  for (const auto& [lambda, ij] : stiff) {
+    const int a = find(ij.first), b = find(ij.second);
+    if (a == b || size[static_cast<size_t>(a)] + size[static_cast<size_t>(b)] > max_size) continue;
+    root[static_cast<size_t>(b)] = a;
+    size[static_cast<size_t>(a)] += size[static_cast<size_t>(b)];
+  }
+  std::vector<LinearBlock> groups;
+  std::vector<int> group_of(static_cast<size_t>(nb), -1);
+  std::vector<std::vector<int>> owners;
+  for (int o = 0; o < nb; ++o) {
+    const int r = find(o);
+    if (r == o && size[static_cast<size_t>(o)] == Info(m, o).size) continue;  // alone
+    if (group_of[static_cast<size_t>(r)] < 0) {
+      group_of[static_cast<size_t>(r)] = static_cast<int>(groups.size());
+      groups.emplace_back();
+      owners.emplace_back();
+    }
+    LinearBlock& b = groups[static_cast<size_t>(group_of[static_cast<size_t>(r)])];
+    const OwnerInfo info = Info(m, o);
+    if (b.name.empty()) b.name = info.name;
+    b.bodies += 1;
+    for (int i = 0; i < info.size; ++i) b.coordinates.push_back(info.offset + i);
+    owners[static_cast<size_t>(group_of[static_cast<size_t>(r)])].push_back(o);
+  }
+  for (size_t g = 0; g < groups.size(); ++g) {
+    groups[g].name += " with " + std::to_string(groups[g].bodies - 1) + " bodies on stiff couplings";
+    Assemble(m, owners[g], true, groups[g]);
+  }
+  return groups;
 }
 
 }  // namespace raildyn

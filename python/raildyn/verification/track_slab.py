@@ -265,17 +265,26 @@ def imex_wheel() -> list[Check]:
     return out
 
 
-@case("track.imex.flagship_step", AREA, "the flagship (two-point S1002/60E1 contact, slab track) at 4e-4 s "
-      "against Zhai's method")
+@case("track.imex.flagship_step", AREA, "the flagship (two-point S1002/60E1 contact, slab track) at 4e-4 s, and at "
+      "1e-3 s with gamma = 0.51, against Zhai's method")
 def imex_flagship_step() -> list[Check]:
     """The shipped flagship case (the CRH3-type car at 350 km/h on CRTS II slab track, TB/T 3352,
-    S1002 on 60E1 with each wheel's second contact point) over 100 m with `imex_newmark` at
-    h = 4e-4 s against Zhai's method at 1e-5 s on the same case, both sampled at 500 Hz. With the
-    contacts' Hertz tangent alone this step diverged at 0.275 s (a lightly loaded second point whose
-    penetration changes within a step by as much as it is); with the Hertz law solved within the
-    step (docs/engine.md, "Hertz contacts solved to their law within the step") it runs, and over
-    the run's second half the r.m.s. of the 16 Q channels' fluctuation is within 1 % of Zhai's, the
-    mean sum of Q over the weight within 1e-3 of it, the largest Q within 5 %."""
+    S1002 on 60E1 with each wheel's second contact point) over 100 m with `imex_newmark` against
+    Zhai's method at 1e-5 s on the same case, all sampled at 500 Hz:
+
+    - at h = 4e-4 s (the default gamma = 1/2). With the contacts' Hertz tangent alone this step
+      diverged at 0.275 s (a lightly loaded second point whose penetration changes within a step by
+      as much as it is); with the Hertz law solved within the step (docs/engine.md, "Hertz contacts
+      solved to their law within the step") it runs;
+    - at h = 1e-3 s with gamma = 0.51, beta = (gamma + 1/2)^2 / 4, the real-time configuration of
+      docs/track.md ("Performance"). Before the wheelsets and axle boxes were solved as stiff groups
+      and the blocks in sequence (docs/engine.md) it diverged at once; with gamma = 1/2 it runs but
+      its undamped high-frequency content loads the second contact points (11 % of the time over
+      1 km against 1.2 % at 1e-4 s).
+
+    Over the run's second half the r.m.s. of the 16 Q channels' fluctuation is within 1 % of Zhai's
+    at 4e-4 s and 3 % at 1e-3 s (the accuracy docs/track.md states for that step), the mean sum of
+    Q over the weight within 1e-3 of it, the largest Q within 5 %."""
     from raildyn.case import flagship_case
 
     def answer(integrator: dict) -> tuple[float, float, float]:
@@ -292,16 +301,23 @@ def imex_flagship_step() -> list[Check]:
         return float(late.sum(axis=0).mean() / (mass * 9.81)), fluctuation, float(q.max())
 
     z_sum, z_rms, z_max = answer({"method": "zhai", "step": 1e-5})
-    i_sum, i_rms, i_max = answer({"method": "imex_newmark", "step": 4e-4})
     source = "Zhai's method at h = 1e-5 s on the same case"
-    return [
-        Check("track.imex.flagship_step.sum_q", AREA, "mean sum of Q over the weight, imex 4e-4 s less Zhai 1e-5 s",
-              0.0, i_sum - z_sum, 1e-3, source, kind="consistency"),
-        Check("track.imex.flagship_step.fluctuation", AREA, "r.m.s. Q fluctuation, imex 4e-4 s over Zhai 1e-5 s",
-              1.0, i_rms / z_rms, 1e-2, source, relative=True, kind="consistency"),
-        Check("track.imex.flagship_step.max_q", AREA, "largest Q, imex 4e-4 s over Zhai 1e-5 s", 1.0, i_max / z_max,
-              5e-2, source, relative=True, kind="consistency"),
-    ]
+    out = []
+    for tag, label, integrator, rms_tol in (
+            ("", "imex 4e-4 s", {"method": "imex_newmark", "step": 4e-4}, 1e-2),
+            (".h1e-3", "imex 1e-3 s, gamma 0.51",
+             {"method": "imex_newmark", "step": 1e-3, "gamma": 0.51, "beta": 1.01 ** 2 / 4.0}, 3e-2)):
+        i_sum, i_rms, i_max = answer(integrator)
+        name = f"track.imex.flagship_step{tag}"
+        out += [
+            Check(f"{name}.sum_q", AREA, f"mean sum of Q over the weight, {label} less Zhai 1e-5 s",
+                  0.0, i_sum - z_sum, 1e-3, source, kind="consistency"),
+            Check(f"{name}.fluctuation", AREA, f"r.m.s. Q fluctuation, {label} over Zhai 1e-5 s",
+                  1.0, i_rms / z_rms, rms_tol, source, relative=True, kind="consistency"),
+            Check(f"{name}.max_q", AREA, f"largest Q, {label} over Zhai 1e-5 s", 1.0, i_max / z_max,
+                  5e-2, source, relative=True, kind="consistency"),
+        ]
+    return out
 
 
 @case("track.imex.stiff_pads", AREA, "imex_newmark on ROSE's stiff, damped pads far beyond the explicit limit")

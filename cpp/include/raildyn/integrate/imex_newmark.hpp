@@ -14,7 +14,17 @@
 ///   q_{n+1} = q~ + beta h^2 a_{n+1},  v_{n+1} = v~ + gamma h a_{n+1}
 ///   s_{n+1} = s_n + h ((1 - gamma) g_n + gamma g~)      (explicit trapezoidal, Heun for gamma = 1/2)
 /// so the forces within a block act at t_{n+1} (f~_b - (gamma h C_b + beta h^2 K_b) a_{n+1} =
-/// f_b(q_{n+1}, v_{n+1})) and those between blocks at the predictor. One evaluation and one solve per
+/// f_b(q_{n+1}, v_{n+1})). The blocks are solved in sequence (`sequential_blocks`, default): the
+/// slabs and stiff groups first, then the rails with their contacts, each right-hand side less
+/// the linear couplings to the blocks solved before it, (beta h^2 K_bj + gamma h C_bj) a_j, so a
+/// rail's pads act on it at t_{n+1} and on the slab at the predictor (one block Gauss-Seidel
+/// sweep). Split at the predictor on both sides (block Jacobi), the step is Newmark's with
+/// M' = M - (beta h^2 K_off + gamma h C_off), indefinite once a coupling's beta h^2 k + gamma h c
+/// passes the geometric mean of the masses it joins: the flagship's 9.8 kg rail nodes on 60 MN/m,
+/// 50 kN s/m pads to the slabs' modes diverge near 8e-4 s (its last node, of half mass, first).
+/// Explicit bodies joined by linear couplings stiff at the step (StiffBodyGroups: a wheelset and
+/// its axle boxes on 1e9 N/m bearings) are one more dense block, A_G = M_G + gamma h C_G +
+/// beta h^2 K_G (`implicit_stiff_couplings`). One evaluation and one solve per
 /// block per step, each matrix factorised once (banded Cholesky for a rail and its sleepers ordered
 /// along the track, the dense inverse for a slab, sparse LDL^T otherwise). With beta = 1/4,
 /// gamma = 1/2 (default) the blocks' part is the trapezoidal rule, unconditionally stable and
@@ -22,15 +32,16 @@
 /// explicit forces on their masses. A stiff pad between a light rail node and a sleeper must lie
 /// within one block: split between two implicit blocks, its coupling is explicit and unstable when
 /// stiff and damped (ROSE's 750 MN/m and 750 kN s/m pad on a 16 kg node at h = 1e-4 s: spectral
-/// radius 1.22); between a rail node and a slab (heavy, softly held pads) the split is stable to
-/// h = 5e-4 s (docs/engine.md, "The implicit linear track").
+/// radius 1.22, split at the predictor); between a rail and a slab it is a coupling of two blocks
+/// solved in sequence (docs/engine.md, "Blocks in sequence").
 /// A contact on a flexible rail (a force element on a moving marker) couples a light rail point
 /// to a wheel through a stiff spring; explicit, it would set the step (the sprung wheel on UIC60
 /// diverges at 2.5e-4 s). It is taken implicitly through the tangent the element gives
 /// (MarkerStiffness: per axis k and c, the axis's direction n and its point of action; a
 /// spring-damper's k and c, the Hertz laws' dN/dpen along the normal), on both sides where the
 /// element gives it on both markers and the far one is on an explicit body (a wheelset, a wheel;
-/// `implicit_contacts`, default), else on the rail's side only. Every block with contacts and
+/// `implicit_contacts`, default) or in a stiff group (then M_w below is the group's A_G), else on
+/// the rail's side only. Every block with contacts and
 /// those bodies are one system (a wheelset couples both rails' blocks):
 ///   (blockdiag(A_b, M_w) + sum_t kappa_t g_t g_t^T) a = f~,   g_t = J_w^T d_w - J_r^T d_r,
 ///   kappa_t = beta h^2 k_t + gamma h c_t,   d = [n; offset x n]
@@ -81,6 +92,7 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
  private:
   using Sparse = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
   void Step() override;
+  void BuildCouplings();  // each block's beta h^2 K + gamma h C to the blocks solved before it
   void FactorCapacitance(int m, const double* diagonal);  // s_ = w_ + diag(1 / diagonal), Cholesky in place
   void SolveCapacitance(int m, double* x) const;          // x <- s_^-1 x with the factor
   void SolvePowerLaws(int m);                             // Newton for the terms' forces y_ (power-law terms)
@@ -97,7 +109,8 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
     int moving = 0;        // its moving marker
     double sign = 1.0;     // +1 if the rail's marker is the element's marker 1 (g = g_1 - g_0)
     int partner_slot = -1;  // the element's other marker's slot, on a body solved with the rails
-    int partner = -1;       // that body, into partners_ (-1: the rail side only)
+    int partner = -1;       // that body's system, into partners_ (-1: the rail side only)
+    int partner_first = 0;  // the marker's first coordinate in it
     // A_b^-1 E on the rows E of its moving element now (first .. first + columns - 1 in q)
     int influence_first = -1, influence_columns = 0;
     std::vector<int> influence_rows;  // those rows in the block's order
@@ -106,10 +119,12 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
     VectorX weights;                  // sum of its terms' g_t y_t this step, on those rows
     bool active = false;              // it has terms this step
   };
-  // a body on the far side of contacts, solved with the rails' blocks: its mass block
+  // a body on the far side of contacts, solved with the rails' blocks: its system's coordinates
+  // (its mass block, or the stiff group it is in) and their A^-1 (M_w^-1, or A_G^-1 of the group)
   struct Partner {
-    int mass_block = 0, offset = 0, size = 0;
-    bool diagonal = false;
+    int key = 0;  // its mass block, or the mass blocks' count + its group's block
+    std::vector<int> coordinates;
+    MatrixX inverse;
   };
   // one tangent term kappa g g^T of this step: g's rail part (block, its contact slot there, its
   // moving element's coordinates) and, if two-sided, its body part
@@ -122,14 +137,26 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
     int block = 0, contact = 0, first = 0, columns = 0;  // contact: into the block's contact_slots
     int partner = -1, partner_first = 0, partner_columns = 0;  // partner_first: in the body's mass block
   };
+  // beta h^2 K + gamma h C from one earlier block's coordinates to a block's rows, dense on the
+  // rows and columns that have entries
+  struct Coupling {
+    std::vector<int> rows;     // in the block's order
+    std::vector<int> columns;  // in q
+    bool contiguous = false;   // columns consecutive in q
+    MatrixX values;
+    VectorX gathered, product;
+  };
   struct Block {
     int Local(int global) const;  // the coordinate's index in the block, or -1
     void Solve(double* x);        // x <- A^-1 x in the block's order
+    void Couple(const VectorX& a, double* x);  // x -= the couplings' products with a (sequential_blocks)
     std::vector<int> coordinates;  // into q, in the block's order
     std::vector<int> local;        // q index -> block index (-1 outside); non-contiguous blocks only
     int offset = 0, size = 0;      // first coordinate, count
     bool contiguous = false;       // coordinates == offset .. offset + size - 1
     int structures = 0, bodies = 0;
+    bool group = false;  // explicit bodies joined by stiff linear couplings (StiffBodyGroups), not track
+    std::vector<Coupling> couplings;  // beta h^2 K + gamma h C to the blocks solved before it (BuildCouplings)
     SymmetricBand band;                                     // a rail (with its sleepers) along the track
     MatrixX inverse;  // a body of up to kDenseLimit coordinates: the inverse (one vectorised product
                       // instead of two triangular substitutions; the matrix is SPD and well conditioned,
@@ -139,6 +166,7 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
     // the contacts on the block's rails and this step's tangent terms (SolveContacts)
     std::vector<ContactSlot> contact_slots;
     VectorX rhs;                  // r_b, then x_b = A_b^-1 r_b
+    VectorX original;             // r_b, then r_b - G_b y (a banded block's second solve)
     // A_b^-1 E for every element of its structures, computed once (A_b is constant) when it
     // fits kInfluenceTableBytes: by the element's first row in the block, its first column in
     // the table (-1: none); else each contact solves its own when it enters an element
@@ -152,6 +180,7 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
   void SolveContacts(double beta_h2, double gamma_h);
   void UpdateInfluence(Block& b, ContactSlot& c, int first, int columns);
   long influence_updates_ = 0;  // influence solves (the tables' included)
+  int couplings_ = 0;           // the blocks' coupling entries
   static constexpr int kPartnerMaxColumns = 16;
   std::vector<Partner> partners_;
   std::vector<Term> terms_;      // capacity: 6 per contact slot

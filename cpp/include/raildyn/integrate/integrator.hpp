@@ -32,6 +32,16 @@ struct IntegratorOptions {
   /// imex_newmark: a contact on a flexible rail implicit on both sides (the body on its far side,
   /// a wheelset or a wheel, solved with the rails' blocks), else on the rail's side only
   bool implicit_contacts = true;
+  /// imex_newmark: explicit bodies joined by linear couplings stiff at the step (a wheelset and
+  /// its axle boxes on their bearings; linear_blocks.hpp StiffBodyGroups) solved as one implicit
+  /// group with the couplings' K and C, the contacts' Woodbury using the group's A_G^-1
+  bool implicit_stiff_couplings = true;
+  /// imex_newmark: the implicit blocks solved in sequence (slabs and stiff groups, then the rails
+  /// with their contacts), each with the linear couplings to those solved before it at t_{n+1}
+  /// (one block Gauss-Seidel sweep: a rail on a slab's pads stable at any step), else every
+  /// coupling between blocks at the predictor (block Jacobi: the flagship's slab track stable
+  /// to about 7e-4 s)
+  bool sequential_blocks = true;
   /// imex_newmark: the acceleration channels read the step's own a_{n+1} (the blocks' from their
   /// implicit solve, the explicit coordinates' M^-1 f~), else a whole evaluation at each sample
   bool step_accelerations = true;

@@ -52,4 +52,22 @@ inline constexpr int kCoupledBodyLimit = 6;
 /// structure with its own K and C only (imex_newmark before issue 16).
 std::vector<LinearBlock> LinearTrackBlocks(const Model& model, bool track);
 
+/// A linear coupling between two explicit bodies i, j is stiff at the step h when
+///   lambda_ij = || L_i^-1 (beta h^2 K_ij + gamma h C_ij) L_j^-T ||_2 > kStiffCoupling
+/// (K_ij, C_ij the assembled linear terms between their coordinates, M = L L^T each body's mass):
+/// the explicit split of M' = M - (beta h^2 K_off + gamma h C_off) loses definiteness as lambda
+/// nears 1 (for a spring k between point masses lambda = beta h^2 k / sqrt(m_i m_j), and the pair's
+/// omega h = 2 sqrt(lambda (m_i + m_j)^2 / (4 m_i m_j)) >= 2 sqrt(lambda)). 0.05 keeps every split
+/// coupling below omega h of about 0.45 and leaves soft suspension explicit (a primary spring of
+/// 1e6 N/m between a 150 kg axle box and a 2.4 t frame: 4e-4 at h = 1e-3 s).
+inline constexpr double kStiffCoupling = 0.05;
+
+/// Groups of the explicit bodies (outside `track_coordinates`, rigid or modal, of at most
+/// `max_size` coordinates in all) joined by linear couplings stiff at the step (a wheelset and its
+/// axle boxes on their 1e9 N/m bearings at h = 5e-4 s: lambda 0.12 in translation, 0.16 in the
+/// wheelset's roll), each a block with its M, K, C within it (the couplings' own terms on each body
+/// included), the bodies in model order. Bodies with nothing stiff stay out.
+std::vector<LinearBlock> StiffBodyGroups(const Model& model, double h, double beta, double gamma,
+                                         const std::vector<char>& track_coordinates, int max_size);
+
 }  // namespace raildyn
