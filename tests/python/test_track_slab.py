@@ -147,3 +147,29 @@ def test_rail_in_3d_on_ballasted_and_slab_track(kind):
     three_d, *_ = build(True, (0.0, 0.0, 1e5))
     assert three_d[f"{rail.name}.w[{node}]"] == pytest.approx(vertical[f"{rail.name}.w[{node}]"],
                                                               rel=1e-5 if kind == "slab" else 1e-9)
+
+
+def test_imex_blocks_in_sequence_on_slab_track():
+    """imex_newmark's settings `sequential_blocks` and `implicit_stiff_couplings` reach the core
+    (docs/engine.md, "Blocks in sequence", "Stiff groups"), and the statistics name the couplings
+    (absent when split at the predictor). A sprung wheel (100 kN) at 350 km/h over three slabs at
+    h = 1e-3 s with the pads solved in sequence follows Zhai's method at 1e-5 s on the same model
+    within 10 % of the force's peak over 60 ms (measured 6.0 %: the trapezoidal rule's phase error
+    on the wheel-on-rail mode excited by the load's sudden start). Consistency check."""
+    b, st = _slab_track(gravity=0.0)
+    samples.sprung_wheel(b, st.rails[0], -2.0, 97.2, 1e5)
+    model = b.finalize()
+    channels = [sensors.force("wheel_rail", "fz")]
+    reference = rd.simulate(model, 0.06, channels, output_rate=1000.0, integrator={"method": "zhai", "step": 1e-5})
+    runs = {}
+    for sequential in (True, False):
+        runs[sequential] = rd.simulate(model, 0.06, channels, output_rate=1000.0,
+                                       integrator={"method": "imex_newmark", "step": 1e-3, "gamma": 0.51,
+                                                   "beta": 1.01 ** 2 / 4, "sequential_blocks": sequential})
+    on, off = runs[True].statistics, runs[False].statistics
+    assert on["sequential_blocks"] == 1.0 and on["implicit_block_couplings"] > 0
+    assert off["sequential_blocks"] == 0.0 and off["implicit_block_couplings"] == 0
+    assert on["implicit_stiff_couplings"] == 1.0
+    z = reference.dataset["wheel_rail.fz"].values
+    f = runs[True].dataset["wheel_rail.fz"].values
+    assert np.max(np.abs(f - z)) < 0.1 * np.max(np.abs(z))
