@@ -151,7 +151,6 @@ ImexNewmarkIntegrator::ImexNewmarkIntegrator(std::shared_ptr<const Model> model,
     any_contacts_ = true;
     b.rhs = VectorX::Zero(b.size);
     b.column = VectorX::Zero(b.size);
-    b.scratch = VectorX::Zero(static_cast<Eigen::Index>(b.size) * kLineMaxColumns);
     for (ContactSlot& c : b.contact_slots) {
       c.weights = VectorX::Zero(kLineMaxColumns);
       c.influence_rows.assign(kLineMaxColumns, 0);
@@ -165,7 +164,8 @@ ImexNewmarkIntegrator::ImexNewmarkIntegrator(std::shared_ptr<const Model> model,
   s_ = MatrixX::Zero(capacity, capacity);
   w_ = MatrixX::Zero(capacity, capacity);
   y_ = VectorX::Zero(capacity);
-  b_ = u_ = r_ = d_ = VectorX::Zero(capacity);
+  b_ = u_ = r_ = d_ = z_ = root_ = VectorX::Zero(capacity);
+  closed_.assign(static_cast<size_t>(capacity), 0);
   BuildCouplings();
 }
 
@@ -272,6 +272,12 @@ void ImexNewmarkIntegrator::Block::Solve(double* x) {
 
 namespace {
 
+// A contact's influence columns A_b^-1 E: size x columns, stored by rows
+Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> RowMajorMap(const double* data,
+                                                                                              int rows, int columns) {
+  return {data, rows, columns};
+}
+
 // xi^(e - 1) for xi > 0: a square root for Hertz's e = 3/2 (a third of std::pow's time)
 inline double PowerLess1(double xi, double e) { return e == 1.5 ? std::sqrt(xi) : std::pow(xi, e - 1.0); }
 
@@ -377,13 +383,12 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
       y_[i] = gx;
       for (int j = b.first_term; j <= i; ++j) {
         const Term& tj = terms_[static_cast<size_t>(j)];
-        const Eigen::Map<const MatrixX> influence(b.contact_slots[static_cast<size_t>(tj.contact)].influence, b.size,
-                                                  tj.columns);  // A_b^-1 E_j
+        const double* influence = b.contact_slots[static_cast<size_t>(tj.contact)].influence;  // A_b^-1 E_j, by rows
         double gw = 0.0;
         for (int p = 0; p < ti.columns; ++p) {
-          const int row = ci.influence_rows[static_cast<size_t>(p)];
+          const double* row = influence + static_cast<size_t>(ci.influence_rows[static_cast<size_t>(p)]) * tj.columns;
           double v = 0.0;
-          for (int q = 0; q < tj.columns; ++q) v += influence(row, q) * term_values_(q, j);
+          for (int q = 0; q < tj.columns; ++q) v += row[q] * term_values_(q, j);
           gw += term_values_(p, i) * v;
         }
         w_(i, j) += gw;
@@ -445,7 +450,7 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
     } else {
       for (const ContactSlot& c : b.contact_slots)
         if (c.active)
-          x.noalias() -= Eigen::Map<const MatrixX>(c.influence, b.size, c.influence_columns) * c.weights.head(c.influence_columns);
+          x.noalias() -= RowMajorMap(c.influence, b.size, c.influence_columns) * c.weights.head(c.influence_columns);
     }
     for (int i = 0; i < b.size; ++i) a_[b.coordinates[static_cast<size_t>(i)]] = x[i];
   }
@@ -496,8 +501,8 @@ void ImexNewmarkIntegrator::SolveCapacitance(int m, double* x) const {
 // for the whole step: on a lightly loaded Hertz contact, xi0 comparable to beta h^2 u, that is far
 // from the secant, and a contact open at the predicted state met its rail only at the next step,
 // as an impact: the flagship's step limit with two-point contact, docs/engine.md.) Newton from
-// u = 0 (whose first iterate is the linearly implicit step): (I + W D) du = -R by Gaussian
-// elimination with partial pivoting (D may vanish: an open contact), until every power-law term's
+// u = 0 (whose first iterate is the linearly implicit step): (I + W D) du = -R, the closed terms'
+// part by Cholesky of I + D^1/2 W_CC D^1/2 and the open ones (D = 0) from it, until every power-law term's
 // approach changes by less than 1e-12 m + 1e-9 |xi0|, at most kMaxContactNewton iterations (then
 // the last iterate is kept). Leaves the force increments in y_.
 void ImexNewmarkIntegrator::SolvePowerLaws(int m) {
@@ -524,37 +529,63 @@ void ImexNewmarkIntegrator::SolvePowerLaws(int m) {
   int iterations = 0;
   for (; iterations < kMaxContactNewton; ++iterations) {
     forces();
-    // R = u + W y - b (W symmetric, its lower triangle stored); the Jacobian I + W D into s_
+    // r = -R = b - u - W y (W symmetric, its lower triangle stored)
     for (int i = 0; i < m; ++i) {
       double v = u_[i] - b_[i];
-      for (int j = 0; j < m; ++j) {
-        const double wij = j <= i ? w_(i, j) : w_(j, i);
-        v += wij * y_[j];
-        s_(i, j) = wij * d_[j] + (i == j ? 1.0 : 0.0);
-      }
+      for (int j = 0; j < m; ++j) v += (j <= i ? w_(i, j) : w_(j, i)) * y_[j];
       r_[i] = -v;
     }
-    // s_ du = r_: elimination with partial pivoting, in place (row swaps on s_ and r_)
-    for (int c = 0; c < m; ++c) {
-      int pivot = c;
-      for (int i = c + 1; i < m; ++i)
-        if (std::abs(s_(i, c)) > std::abs(s_(pivot, c))) pivot = i;
-      if (pivot != c) {
-        s_.row(c).head(m).swap(s_.row(pivot).head(m));
-        std::swap(r_[c], r_[pivot]);
-      }
-      for (int i = c + 1; i < m; ++i) {
-        const double f = s_(i, c) / s_(c, c);
-        if (f == 0.0) continue;
-        for (int j = c + 1; j < m; ++j) s_(i, j) -= f * s_(c, j);
-        r_[i] -= f * r_[c];
+    // (I + W D) du = r. An open term (D = 0) has a unit column, so the closed terms C solve
+    // (I + W_CC D_C) du_C = r_C alone, symmetric as (I + S W_CC S) z = S r_C with S = D_C^1/2,
+    // z = S du_C, by Cholesky (in s_), and the open ones follow, du_O = r_O - W_OC D_C du_C
+    int nc = 0;
+    for (int i = 0; i < m; ++i)
+      if (d_[i] > 0.0) closed_[static_cast<size_t>(nc++)] = i;
+    for (int a = 0; a < nc; ++a) {
+      const int ia = closed_[static_cast<size_t>(a)];
+      root_[a] = std::sqrt(d_[ia]);
+      z_[a] = root_[a] * r_[ia];
+      for (int c = 0; c <= a; ++c) {
+        const int ic = closed_[static_cast<size_t>(c)];
+        s_(a, c) = root_[a] * (ia >= ic ? w_(ia, ic) : w_(ic, ia)) * root_[c] + (a == c ? 1.0 : 0.0);
       }
     }
-    bool converged = true;
-    for (int i = m - 1; i >= 0; --i) {
+    for (int c = 0; c < nc; ++c) {  // L L^T in the lower triangle
+      double dd = s_(c, c);
+      for (int k = 0; k < c; ++k) dd -= s_(c, k) * s_(c, k);
+      s_(c, c) = std::sqrt(dd);
+      for (int a = c + 1; a < nc; ++a) {
+        double v = s_(a, c);
+        for (int k = 0; k < c; ++k) v -= s_(a, k) * s_(c, k);
+        s_(a, c) = v / s_(c, c);
+      }
+    }
+    for (int a = 0; a < nc; ++a) {
+      double v = z_[a];
+      for (int k = 0; k < a; ++k) v -= s_(a, k) * z_[k];
+      z_[a] = v / s_(a, a);
+    }
+    for (int a = nc - 1; a >= 0; --a) {
+      double v = z_[a];
+      for (int k = a + 1; k < nc; ++k) v -= s_(k, a) * z_[k];
+      z_[a] = v / s_(a, a);
+    }
+    for (int a = 0; a < nc; ++a) z_[a] /= root_[a];  // du_C = S^-1 z (z_a is S_a du_a: finite as S_a -> 0)
+    for (int i = 0, a = 0; i < m; ++i) {
+      if (a < nc && closed_[static_cast<size_t>(a)] == i) {
+        ++a;
+        continue;
+      }
       double v = r_[i];
-      for (int j = i + 1; j < m; ++j) v -= s_(i, j) * r_[j];
-      r_[i] = v / s_(i, i);
+      for (int c = 0; c < nc; ++c) {
+        const int ic = closed_[static_cast<size_t>(c)];
+        v -= (i >= ic ? w_(i, ic) : w_(ic, i)) * d_[ic] * z_[c];
+      }
+      r_[i] = v;
+    }
+    for (int a = 0; a < nc; ++a) r_[closed_[static_cast<size_t>(a)]] = z_[a];
+    bool converged = true;
+    for (int i = 0; i < m; ++i) {
       const Term& t = terms_[static_cast<size_t>(i)];
       if (t.exponent > 0.0 && std::abs(t.beta_h2 * r_[i]) > 1e-12 + 1e-9 * std::abs(t.approach)) converged = false;
     }
@@ -571,24 +602,21 @@ void ImexNewmarkIntegrator::SolvePowerLaws(int m) {
 }
 
 // A_b^-1 E for the unit columns E of rows first .. first + columns - 1 (in q) into `out`
-// (size x columns, by columns): through the block's band (all columns in one pass) or its own solver.
+// (size x columns, by rows: a contact's few columns at one row are adjacent, which W's products
+// read): through the block's band (all columns in one pass) or its own solver.
 void ImexNewmarkIntegrator::SolveInfluence(Block& b, int first, int columns, double* out) {
-  Eigen::Map<MatrixX> influence(out, b.size, columns);
   ++influence_updates_;
-  if (!b.band.empty()) {
-    double* data = b.scratch.data();  // size x columns, by rows
-    std::fill(data, data + static_cast<size_t>(b.size) * columns, 0.0);
-    for (int p = 0; p < columns; ++p) data[static_cast<size_t>(b.Local(first + p)) * columns + p] = 1.0;
-    b.band.SolveInPlace(data, columns);
-    for (int i = 0; i < b.size; ++i)
-      for (int p = 0; p < columns; ++p) influence(i, p) = data[static_cast<size_t>(i) * columns + p];
+  if (!b.band.empty()) {  // all columns in one pass, by rows in place
+    std::fill(out, out + static_cast<size_t>(b.size) * columns, 0.0);
+    for (int p = 0; p < columns; ++p) out[static_cast<size_t>(b.Local(first + p)) * columns + p] = 1.0;
+    b.band.SolveInPlace(out, columns);
     return;
   }
   for (int p = 0; p < columns; ++p) {
     b.column.setZero();
     b.column[b.Local(first + p)] = 1.0;
     b.Solve(b.column.data());
-    influence.col(p) = b.column;
+    for (int i = 0; i < b.size; ++i) out[static_cast<size_t>(i) * columns + p] = b.column[i];
   }
 }
 

@@ -59,8 +59,8 @@
 /// A Hertz contact (MarkerStiffness::exponent > 0: N = C max(pen, 0)^e along n) is solved to its
 /// power law within the step, open or closed: the system reduces to the m terms,
 /// u + W y(u) = G^T x with W = G^T A^-1 G, u = G^T a the approach accelerations and y(u) the
-/// force increments F(pen~ + beta h^2 u) - F(pen~) (linear terms: kappa u), by Newton (a few m x m
-/// eliminations; SolvePowerLaws). The tangent alone, taken at the predictor for the whole step,
+/// force increments F(pen~ + beta h^2 u) - F(pen~) (linear terms: kappa u), by Newton (per iteration a Cholesky
+/// factorisation on the closed terms; SolvePowerLaws). The tangent alone, taken at the predictor for the whole step,
 /// lost stability where the penetration changes within a step by as much as it is (a lightly
 /// loaded second tread point: the flagship's 3e-4 s limit, a Nyquist-frequency mode of the rail
 /// under the wheel), and a contact open at the predictor met the rail only at the next step.
@@ -114,8 +114,8 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
     // A_b^-1 E on the rows E of its moving element now (first .. first + columns - 1 in q)
     int influence_first = -1, influence_columns = 0;
     std::vector<int> influence_rows;  // those rows in the block's order
-    const double* influence = nullptr;  // size x influence_columns, by columns: in the block's table or own
-    MatrixX own_influence;              // size x kLineMaxColumns, when the block keeps no table
+    const double* influence = nullptr;  // size x influence_columns, by rows: in the block's table or own
+    MatrixX own_influence;              // room for size x kLineMaxColumns (by rows), when the block keeps no table
     VectorX weights;                  // sum of its terms' g_t y_t this step, on those rows
     bool active = false;              // it has terms this step
   };
@@ -169,11 +169,11 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
     VectorX original;             // r_b, then r_b - G_b y (a banded block's second solve)
     // A_b^-1 E for every element of its structures, computed once (A_b is constant) when it
     // fits kInfluenceTableBytes: by the element's first row in the block, its first column in
-    // the table (-1: none); else each contact solves its own when it enters an element
+    // the table (-1: none); else each contact solves its own when it enters an element. An
+    // element's columns are one contiguous size x columns piece of the table, stored by rows
     MatrixX influence_table;
     std::vector<int> influence_table_column;
     VectorX column;               // one influence column, for a block without a band
-    VectorX scratch;              // the influence columns by rows, for the band: size x kLineMaxColumns
     int first_term = 0, step_terms = 0;  // this step's terms first_term .. + step_terms - 1
     int terms = 0;                // most terms in one step
   };
@@ -188,9 +188,11 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
   MatrixX partner_values_;       // kPartnerMaxColumns x capacity: g's body part
   MatrixX partner_w_;            // kDenseLimit x capacity: M_w^-1 g_w on the body's mass block
   MatrixX w_;                    // W = G^T A^-1 G (lower)
-  MatrixX s_;                    // the Cholesky factor of K^-1 + W (lower); the power-law Newton's I + W D
+  MatrixX s_;                    // the Cholesky factor of K^-1 + W (lower); the power-law Newton's I + S W_CC S
   VectorX y_;                    // G^T x, then the terms' force increments y
   VectorX b_, u_, r_, d_;        // the power-law Newton's G^T x, approach accelerations, step, slopes
+  VectorX z_, root_;             // its closed terms' step and D^1/2
+  std::vector<int> closed_;      // its closed terms (D > 0)
   long contact_newton_iterations_ = 0, contact_newton_steps_ = 0;
   int contact_newton_most_ = 0;
   bool any_contacts_ = false;
