@@ -141,32 +141,46 @@ std::vector<Sensor> ResolveSensors(const Model& model, const std::vector<SensorS
 void SampleSensors(const Model& model, const std::vector<Sensor>& sensors, const State& state,
                    Workspace& ws, double* row, const VectorX* given) {
   // the whole evaluation only when a sensor reads accelerations that are not given; otherwise the
-  // kinematics and the elements evaluated one by one (the assembled ones below), not the
-  // generalised forces and the mass solves
+  // markers and the elements the sensors read, one by one (every dynamic element only for the
+  // energy channels), not the generalised forces and the mass solves
   bool accelerations = false;
   for (const Sensor& s : sensors)
     accelerations = accelerations || s.kind == SensorKind::kMarkerAcceleration ||
                     s.kind == SensorKind::kCoordinateAcceleration;
   if (given && given->size() != model.num_coordinates()) given = nullptr;
+  bool energies = false;
+  for (const Sensor& s : sensors)
+    energies = energies || s.kind == SensorKind::kKineticEnergy || s.kind == SensorKind::kPotentialEnergy ||
+               s.kind == SensorKind::kNonConservativePower;
   const AssembledLinearForces& lf = model.linear_forces();
+  // each element a sensor reads evaluated on its own (its markers, then the element), unless the
+  // whole evaluation or, for the energy channels, every dynamic element is needed anyway
+  bool own = true;
   if (accelerations && !given) {
     Evaluate(model, state, ws, EvaluationScope::kDynamics);
     CheckFiniteEvaluation(model, state, ws);
+    own = false;
   } else {
     model.CheckFinite(state);  // a non-finite state is named by its component, not by a sensor
-    for (int i : lf.dynamic_markers) CalcMarkerKinematics(model, MarkerIndex(i), state, ws);
-    CalcForceElements(model, state, ws, EvaluationScope::kDynamics);
+    if (energies) {
+      for (int i : lf.dynamic_markers) CalcMarkerKinematics(model, MarkerIndex(i), state, ws);
+      CalcForceElements(model, state, ws, EvaluationScope::kDynamics);
+      own = false;
+    }
     if (accelerations) ws.accelerations = *given;  // same size: no allocation
   }
+  int last = -1;  // the element evaluated last (an element's channels are adjacent: Q, then Y)
   for (const Sensor& s : sensors) {
     if (s.kind == SensorKind::kMarkerAcceleration && given) {
       CalcMarkerKinematics(model, MarkerIndex(s.index), state, ws);  // its Jacobian now
     } else if (s.kind == SensorKind::kMarkerDisplacement || s.kind == SensorKind::kMarkerVelocity) {
       CalcMarkerKinematics(model, MarkerIndex(s.index), state, ws);
-    } else if (s.kind == SensorKind::kElementOutput && lf.assembled[static_cast<size_t>(s.element)]) {
+    } else if (s.kind == SensorKind::kElementOutput && s.element != last &&
+               (own || lf.assembled[static_cast<size_t>(s.element)])) {
       const ForceElementIndex e(s.element);
       for (MarkerIndex m : model.force_element(e).markers()) CalcMarkerKinematics(model, m, state, ws);
       CalcForceElement(model, e, state, ws);
+      last = s.element;
     }
   }
   bool energy = false;

@@ -5,6 +5,7 @@
 
 #include "raildyn/integrate/stability.hpp"
 #include "raildyn/model/errors.hpp"
+#include "raildyn/model/evaluate.hpp"
 
 namespace raildyn {
 
@@ -93,6 +94,9 @@ RunSummary Simulation::Run(State& state, const ChunkCallback& on_chunk, const Pr
   };
   try {
     integrator_->Initialize(state);
+    // the start's forces, whatever the sensors read: a start outside an element's range (a
+    // wheelset off its contact table) is the user's invalid input (StateRangeError at k = 0)
+    Evaluate(*model_, state, ws, EvaluationScope::kDynamics);
     for (k = 0; k < total; ++k) {
       const double t = t0 + static_cast<double>(k) * options_.output_interval;
       const double t_step = clock();

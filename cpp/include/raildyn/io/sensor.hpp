@@ -55,7 +55,8 @@ Sensor ResolveSensor(const Model& model, const SensorSpec& spec);
 std::vector<Sensor> ResolveSensors(const Model& model, const std::vector<SensorSpec>& specs);
 
 /// Samples every sensor at `state` into row[0 .. sensors.size()). Evaluates what the sensors
-/// read: the kinematics of the markers, the force elements, and for acceleration channels the
+/// read: the kinematics of the markers, the force elements they read (each once per sample when
+/// its channels are adjacent; every dynamic element for the energy channels), and for acceleration channels the
 /// whole evaluation (EvaluationScope::kDynamics) unless `accelerations` gives the coordinates'
 /// accelerations at `state` (an integrator's own, Integrator::accelerations()); so the cost
 /// follows the channels.
