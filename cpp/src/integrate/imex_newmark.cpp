@@ -464,13 +464,19 @@ void ImexNewmarkIntegrator::SolveContacts(double beta_h2, double gamma_h) {
 }
 
 void ImexNewmarkIntegrator::FactorCapacitance(int m, const double* diagonal) {
-  // S = W + diag(1 / diagonal) = L L^T in the lower triangle of s_
+  // S = W + diag(1 / diagonal) in the lower triangle of s_, then L L^T in place
+  for (int j = 0; j < m; ++j)
+    for (int i = j; i < m; ++i) s_(i, j) = w_(i, j) + (i == j ? 1.0 / diagonal[j] : 0.0);
+  FactorInPlace(m);
+}
+
+void ImexNewmarkIntegrator::FactorInPlace(int m) {
   for (int j = 0; j < m; ++j) {
-    double d = w_(j, j) + 1.0 / diagonal[j];
+    double d = s_(j, j);
     for (int k = 0; k < j; ++k) d -= s_(j, k) * s_(j, k);
     s_(j, j) = std::sqrt(d);
     for (int i = j + 1; i < m; ++i) {
-      double v = w_(i, j);
+      double v = s_(i, j);
       for (int k = 0; k < j; ++k) v -= s_(i, k) * s_(j, k);
       s_(i, j) = v / s_(j, j);
     }
@@ -550,26 +556,8 @@ void ImexNewmarkIntegrator::SolvePowerLaws(int m) {
         s_(a, c) = root_[a] * (ia >= ic ? w_(ia, ic) : w_(ic, ia)) * root_[c] + (a == c ? 1.0 : 0.0);
       }
     }
-    for (int c = 0; c < nc; ++c) {  // L L^T in the lower triangle
-      double dd = s_(c, c);
-      for (int k = 0; k < c; ++k) dd -= s_(c, k) * s_(c, k);
-      s_(c, c) = std::sqrt(dd);
-      for (int a = c + 1; a < nc; ++a) {
-        double v = s_(a, c);
-        for (int k = 0; k < c; ++k) v -= s_(a, k) * s_(c, k);
-        s_(a, c) = v / s_(c, c);
-      }
-    }
-    for (int a = 0; a < nc; ++a) {
-      double v = z_[a];
-      for (int k = 0; k < a; ++k) v -= s_(a, k) * z_[k];
-      z_[a] = v / s_(a, a);
-    }
-    for (int a = nc - 1; a >= 0; --a) {
-      double v = z_[a];
-      for (int k = a + 1; k < nc; ++k) v -= s_(k, a) * z_[k];
-      z_[a] = v / s_(a, a);
-    }
+    FactorInPlace(nc);
+    SolveCapacitance(nc, z_.data());
     for (int a = 0; a < nc; ++a) z_[a] /= root_[a];  // du_C = S^-1 z (z_a is S_a du_a: finite as S_a -> 0)
     for (int i = 0, a = 0; i < m; ++i) {
       if (a < nc && closed_[static_cast<size_t>(a)] == i) {

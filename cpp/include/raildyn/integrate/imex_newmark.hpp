@@ -94,7 +94,8 @@ class ImexNewmarkIntegrator final : public FixedStepIntegrator {
   void Step() override;
   void BuildCouplings();  // each block's beta h^2 K + gamma h C to the blocks solved before it
   void FactorCapacitance(int m, const double* diagonal);  // s_ = w_ + diag(1 / diagonal), Cholesky in place
-  void SolveCapacitance(int m, double* x) const;          // x <- s_^-1 x with the factor
+  void FactorInPlace(int m);                              // s_'s lower m x m <- its Cholesky factor L
+  void SolveCapacitance(int m, double* x) const;          // x <- (L L^T)^-1 x with the factor
   void SolvePowerLaws(int m);                             // Newton for the terms' forces y_ (power-law terms)
   const State& current_state() const override { return x_; }
   void ShiftTrack(int shifts) override;
