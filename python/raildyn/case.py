@@ -765,7 +765,7 @@ def flagship_case() -> Case:
         return Case.from_file(p)
 
 
-def run_case(case: Case, path: str | os.PathLike | None = None, progress=None, chunk_size: int = 4096,
+def run_case(case: Case, path: str | os.PathLike | None = None, progress=None, chunk_size: int = 16384,
              create_folders: bool = False):
     """Runs `case` (a Case or a case file's path) from its starting state over its distance,
     streaming its channels to the netCDF file `path` (None: kept in memory). The file carries the

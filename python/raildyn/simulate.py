@@ -225,7 +225,7 @@ def _simulate(
     output_rate: float | None = None,
     initial_state: State | None = None,
     path: str | Path | None = None,
-    chunk_size: int = 4096,
+    chunk_size: int = 16384,
     progress: ProgressCallback | None = None,
     progress_interval: float = 0.5,
     attributes: dict | None = None,
