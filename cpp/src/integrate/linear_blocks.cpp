@@ -237,8 +237,12 @@ std::vector<LinearBlock> StiffBodyGroups(const Model& m, double h, double beta, 
     if (mass[static_cast<size_t>(o)].info() != Eigen::Success) continue;
     for (int i = info.offset; i < info.offset + info.size; ++i) body_of[static_cast<size_t>(i)] = o;
   }
-  // beta h^2 K_ij + gamma h C_ij per pair (i < j) with a constant linear coupling
+  // beta h^2 K_ij + gamma h C_ij per pair (i < j) with a constant linear coupling, and each body's
+  // own block (i = j)
   std::vector<std::pair<std::pair<int, int>, MatrixX>> pairs;
+  std::vector<MatrixX> own(static_cast<size_t>(nb));
+  for (int o = 0; o < nb; ++o)
+    if (Info(m, o).size > 0 && body_of[static_cast<size_t>(Info(m, o).offset)] == o) own[static_cast<size_t>(o)] = MatrixX::Zero(Info(m, o).size, Info(m, o).size);
   const ConstantJacobian& jac = m.constant_jacobian();
   for (const auto* matrix : {&jac.stiffness, &jac.damping}) {
     const double factor = matrix == &jac.stiffness ? beta * h * h : gamma * h;
@@ -247,7 +251,12 @@ std::vector<LinearBlock> StiffBodyGroups(const Model& m, double h, double beta, 
       if (j < 0) continue;
       for (Eigen::SparseMatrix<double, Eigen::ColMajor, int>::InnerIterator it(*matrix, c); it; ++it) {
         const int i = body_of[static_cast<size_t>(it.row())];
-        if (i < 0 || i >= j || it.value() == 0.0) continue;
+        if (i < 0 || i > j || it.value() == 0.0) continue;
+        if (i == j) {
+          own[static_cast<size_t>(j)](static_cast<int>(it.row()) - m.body_offset(BodyIndex(j)), c - m.body_offset(BodyIndex(j))) +=
+              factor * it.value();
+          continue;
+        }
         auto found = std::find_if(pairs.begin(), pairs.end(), [&](const auto& p) { return p.first == std::make_pair(i, j); });
         if (found == pairs.end()) {
           pairs.push_back({{i, j}, MatrixX::Zero(Info(m, i).size, Info(m, j).size)});
@@ -279,12 +288,23 @@ std::vector<LinearBlock> StiffBodyGroups(const Model& m, double h, double beta, 
     root[static_cast<size_t>(b)] = a;
     size[static_cast<size_t>(a)] += size[static_cast<size_t>(b)];
   }
+  // a body stiff on its own, mu_i = max eig L_i^-1 (beta h^2 K_ii + gamma h C_ii) L_i^-T > kStiffSelf
+  // (a light body on a stiff spring to the ground or to a heavy body: the coupling's lambda_ij is
+  // small, its own explicit omega h is not), is a group even alone
+  std::vector<char> stiff_alone(static_cast<size_t>(nb), 0);
+  for (int o = 0; o < nb; ++o) {
+    if (own[static_cast<size_t>(o)].size() == 0) continue;
+    const MatrixX& t = own[static_cast<size_t>(o)];
+    const MatrixX li = mass[static_cast<size_t>(o)].matrixL().solve(t);
+    const MatrixX scaled = mass[static_cast<size_t>(o)].matrixL().solve(li.transpose()).transpose();
+    stiff_alone[static_cast<size_t>(o)] = Eigen::JacobiSVD<MatrixX>(scaled).singularValues()(0) > kStiffSelf ? 1 : 0;
+  }
   std::vector<LinearBlock> groups;
   std::vector<int> group_of(static_cast<size_t>(nb), -1);
   std::vector<std::vector<int>> owners;
   for (int o = 0; o < nb; ++o) {
     const int r = find(o);
-    if (r == o && size[static_cast<size_t>(o)] == Info(m, o).size) continue;  // alone
+    if (r == o && size[static_cast<size_t>(o)] == Info(m, o).size && !stiff_alone[static_cast<size_t>(o)]) continue;
     if (group_of[static_cast<size_t>(r)] < 0) {
       group_of[static_cast<size_t>(r)] = static_cast<int>(groups.size());
       groups.emplace_back();
@@ -298,7 +318,8 @@ std::vector<LinearBlock> StiffBodyGroups(const Model& m, double h, double beta, 
     owners[static_cast<size_t>(group_of[static_cast<size_t>(r)])].push_back(o);
   }
   for (size_t g = 0; g < groups.size(); ++g) {
-    groups[g].name += " with " + std::to_string(groups[g].bodies - 1) + " bodies on stiff couplings";
+    groups[g].name += groups[g].bodies > 1 ? " with " + std::to_string(groups[g].bodies - 1) + " bodies on stiff couplings"
+                                           : " (stiff on its own)";
     Assemble(m, owners[g], true, groups[g]);
   }
   return groups;

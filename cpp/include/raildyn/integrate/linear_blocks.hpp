@@ -55,18 +55,25 @@ std::vector<LinearBlock> LinearTrackBlocks(const Model& model, bool track);
 /// A linear coupling between two explicit bodies i, j is stiff at the step h when
 ///   lambda_ij = || L_i^-1 (beta h^2 K_ij + gamma h C_ij) L_j^-T ||_2 > kStiffCoupling
 /// (K_ij, C_ij the assembled linear terms between their coordinates, M = L L^T each body's mass):
-/// the explicit split of M' = M - (beta h^2 K_off + gamma h C_off) loses definiteness as lambda
-/// nears 1 (for a spring k between point masses lambda = beta h^2 k / sqrt(m_i m_j), and the pair's
-/// omega h = 2 sqrt(lambda (m_i + m_j)^2 / (4 m_i m_j)) >= 2 sqrt(lambda)). 0.05 keeps every split
-/// coupling below omega h of about 0.45 and leaves soft suspension explicit (a primary spring of
-/// 1e6 N/m between a 150 kg axle box and a 2.4 t frame: 4e-4 at h = 1e-3 s).
+/// a split coupling makes M' = M - (beta h^2 K_off + gamma h C_off) indefinite as lambda nears 1.
+/// For a spring k between point masses lambda = beta h^2 k / sqrt(m_i m_j) and the pair's
+/// omega h = 2 sqrt(lambda (m_i + m_j) / sqrt(m_i m_j)), at least 2 sqrt(2 lambda): 0.05 joins the
+/// pair from omega h = 0.63 (equal masses) and leaves soft suspension explicit (a primary spring
+/// of 1e6 N/m between a 150 kg axle box and a 2.4 t frame: 4e-4 at h = 1e-3 s).
 inline constexpr double kStiffCoupling = 0.05;
+
+/// A body is stiff on its own when mu_i = max eig L_i^-1 (beta h^2 K_ii + gamma h C_ii) L_i^-T
+/// > kStiffSelf (K_ii, C_ii every assembled linear term on its coordinates): with beta = 1/4,
+/// mu = (omega h)^2 / 4 for a mass on a spring, so 0.25 is omega h = 1, half the explicit limit.
+/// It catches what lambda_ij misses: a light body on a stiff spring to the ground or to a heavy body.
+inline constexpr double kStiffSelf = 0.25;
 
 /// Groups of the explicit bodies (outside `track_coordinates`, rigid or modal, of at most
 /// `max_size` coordinates in all) joined by linear couplings stiff at the step (a wheelset and its
 /// axle boxes on their 1e9 N/m bearings at h = 5e-4 s: lambda 0.12 in translation, 0.16 in the
-/// wheelset's roll), each a block with its M, K, C within it (the couplings' own terms on each body
-/// included), the bodies in model order. Bodies with nothing stiff stay out.
+/// wheelset's roll), and bodies stiff on their own (a group of one), each a block with its M, K, C
+/// within it (the couplings' own terms on each body included), the bodies in model order. Bodies
+/// with nothing stiff stay out.
 std::vector<LinearBlock> StiffBodyGroups(const Model& model, double h, double beta, double gamma,
                                          const std::vector<char>& track_coordinates, int max_size);
 
