@@ -58,8 +58,8 @@ std::vector<LinearBlock> LinearTrackBlocks(const Model& model, bool track);
 /// a split coupling makes M' = M - (beta h^2 K_off + gamma h C_off) indefinite as lambda nears 1.
 /// For a spring k between point masses lambda = beta h^2 k / sqrt(m_i m_j) and the pair's
 /// omega h = 2 sqrt(lambda (m_i + m_j) / sqrt(m_i m_j)), at least 2 sqrt(2 lambda): 0.05 joins the
-/// pair from omega h = 0.63 (equal masses) and leaves soft suspension explicit (a primary spring
-/// of 1e6 N/m between a 150 kg axle box and a 2.4 t frame: 4e-4 at h = 1e-3 s).
+/// pair from omega h = 0.63 (equal masses) and leaves soft suspension explicit (the flagship's
+/// primary suspension between an axle box and its frame: 0.028 at h = 1e-3 s).
 inline constexpr double kStiffCoupling = 0.05;
 
 /// A body is stiff on its own when mu_i = max eig L_i^-1 (beta h^2 K_ii + gamma h C_ii) L_i^-T
@@ -70,8 +70,7 @@ inline constexpr double kStiffSelf = 0.25;
 
 /// Groups of the explicit bodies (outside `track_coordinates`, rigid or modal, of at most
 /// `max_size` coordinates in all) joined by linear couplings stiff at the step (a wheelset and its
-/// axle boxes on their 1e9 N/m bearings at h = 5e-4 s: lambda 0.12 in translation, 0.16 in the
-/// wheelset's roll), and bodies stiff on their own (a group of one), each a block with its M, K, C
+/// axle boxes on their 1e9 N/m bearings: lambda 0.23 at h = 5e-4 s, 0.91 at 1e-3 s), and bodies stiff on their own (a group of one), each a block with its M, K, C
 /// within it (the couplings' own terms on each body included), the bodies in model order. Bodies
 /// with nothing stiff stay out.
 std::vector<LinearBlock> StiffBodyGroups(const Model& model, double h, double beta, double gamma,
