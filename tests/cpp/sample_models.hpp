@@ -19,11 +19,20 @@
 #include "raildyn/contact/wheel_rail_contact.hpp"
 #include "raildyn/force/harmonic_force.hpp"
 #include "raildyn/force/spring_damper.hpp"
+#include "raildyn/integrate/integrator.hpp"
 #include "raildyn/model/model_builder.hpp"
 
 namespace raildyn::samples {
 
 /// Spring-damper parameters acting along z only: stiffness k [N/m], damping c [N s/m].
+/// The integrator `method` at the fixed step `step`, the other options their defaults.
+inline IntegratorOptions Method(const std::string& method, double step) {
+  IntegratorOptions o;
+  o.method = method;
+  o.step = step;
+  return o;
+}
+
 inline SpringDamperParams VerticalSpringDamper(double stiffness, double damping) {
   SpringDamperParams p;
   p.stiffness[2] = stiffness;

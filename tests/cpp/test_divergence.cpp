@@ -19,12 +19,7 @@
 namespace raildyn {
 namespace {
 
-IntegratorOptions Zhai(double step) {
-  IntegratorOptions o;
-  o.method = "zhai";
-  o.step = step;
-  return o;
-}
+IntegratorOptions Zhai(double step) { return samples::Method("zhai", step); }
 
 bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 

@@ -469,9 +469,7 @@ TEST(ImexNewmark, BodiesOnStiffCouplingsSolvedAsOneGroup) {
   // through the contact's Woodbury, the run is stable and the wheel's deflection after 0.2 s is
   // within 2 % of the explicit coordinates at h = 2e-5 s (omega h = 0.056). A consistency check.
   const auto model = samples::WheelOnTrack(samples::FlatWheelRailContact, 150.0, 1e9);
-  IntegratorOptions o;
-  o.method = "imex_newmark";
-  o.step = 1e-3;
+  IntegratorOptions o = samples::Method("imex_newmark", 1e-3);
   IntegratorStatistics st;
   const State grouped = raildyn::Run(model, o, 0.2, {"wheel.z", 0.0}, {"box.z", 0.0}, &st);
   EXPECT_EQ(st.at("implicit_stiff_groups"), 1.0);
@@ -492,9 +490,7 @@ TEST(ImexNewmark, ABodyStiffOnItsOwnIsAGroupOfOne) {
   // (its spring implicit) the trapezoidal rule keeps the undamped oscillation's amplitude, 1 mm,
   // over 1 s. Closed form: the energy of an undamped oscillator is constant.
   const auto model = samples::MassSpringDamper(10.0, 1e8, 0.0);
-  IntegratorOptions o;
-  o.method = "imex_newmark";
-  o.step = 1e-3;
+  IntegratorOptions o = samples::Method("imex_newmark", 1e-3);
   IntegratorStatistics st;
   const State s = raildyn::Run(model, o, 1.0, {"mass.z", 0.0}, {"mass.z", 1e-3}, &st);
   EXPECT_EQ(st.at("implicit_stiff_groups"), 1.0);
@@ -516,9 +512,7 @@ TEST(ImexNewmark, BlocksSolvedInSequenceStableWhereTheirSplitIsNot) {
   // and converges to it at the second order (1e-4 and 5e-5 s against 1e-6 s over 20 ms). A
   // consistency check (docs/engine.md, "Blocks in sequence").
   const auto model = ModalSlabOnRail();
-  IntegratorOptions o;
-  o.method = "imex_newmark";
-  o.step = 1e-3;
+  IntegratorOptions o = samples::Method("imex_newmark", 1e-3);
   IntegratorStatistics st;
   const State s = raildyn::Run(model, o, 1.0, {"rail.w0", 0.01}, {"slab.mode0", 1e-4}, &st);
   EXPECT_GT(st.at("implicit_block_couplings"), 0.0);

@@ -38,12 +38,7 @@ std::vector<Sensor> SdofSensors(const Model& model) {
                                 {"zdot", "coordinate_rate", "mass.z", ""}});
 }
 
-IntegratorOptions Zhai(double step) {
-  IntegratorOptions o;
-  o.method = "zhai";
-  o.step = step;
-  return o;
-}
+IntegratorOptions Zhai(double step) { return samples::Method("zhai", step); }
 
 // Reference: a run from 0 to t_end with output interval dt gives floor(t_end/dt) + 1 samples
 // (t = 0 included); chunk_size 16 and 201 samples give 12 full chunks and one of 9, in order.

@@ -267,11 +267,15 @@ std::vector<LinearBlock> StiffBodyGroups(const Model& m, double h, double beta, 
       }
     }
   }
+  // || L_i^-1 t L_j^-T ||_2, M_i = L_i L_i^T
+  const auto scaled_norm = [&](int i, int j, const MatrixX& t) {
+    const MatrixX li = mass[static_cast<size_t>(i)].matrixL().solve(t);
+    const MatrixX scaled = mass[static_cast<size_t>(j)].matrixL().solve(li.transpose()).transpose();
+    return Eigen::JacobiSVD<MatrixX>(scaled).singularValues()(0);
+  };
   std::vector<std::pair<double, std::pair<int, int>>> stiff;  // (lambda, pair), stiffest first
   for (const auto& [ij, t] : pairs) {
-    const MatrixX li = mass[static_cast<size_t>(ij.first)].matrixL().solve(t);
-    const MatrixX scaled = mass[static_cast<size_t>(ij.second)].matrixL().solve(li.transpose()).transpose();
-    const double lambda = Eigen::JacobiSVD<MatrixX>(scaled).singularValues()(0);
+    const double lambda = scaled_norm(ij.first, ij.second, t);
     if (lambda > kStiffCoupling) stiff.push_back({lambda, ij});
   }
   std::sort(stiff.begin(), stiff.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -295,9 +299,7 @@ std::vector<LinearBlock> StiffBodyGroups(const Model& m, double h, double beta, 
   for (int o = 0; o < nb; ++o) {
     if (own[static_cast<size_t>(o)].size() == 0) continue;
     const MatrixX& t = own[static_cast<size_t>(o)];
-    const MatrixX li = mass[static_cast<size_t>(o)].matrixL().solve(t);
-    const MatrixX scaled = mass[static_cast<size_t>(o)].matrixL().solve(li.transpose()).transpose();
-    stiff_alone[static_cast<size_t>(o)] = Eigen::JacobiSVD<MatrixX>(scaled).singularValues()(0) > kStiffSelf ? 1 : 0;
+    stiff_alone[static_cast<size_t>(o)] = scaled_norm(o, o, t) > kStiffSelf ? 1 : 0;
   }
   std::vector<LinearBlock> groups;
   std::vector<int> group_of(static_cast<size_t>(nb), -1);
